@@ -5,6 +5,7 @@ Engines live in boomdeploy.reduced (the memo's 3-DOF equations) and boomdeploy.m
 boomdeploy.compare puts them side by side.
 """
 from .case import Case, ParameterError, SIBoom
-from .result import Deployment, Histories, PostLock, Status
+from .result import Caveat, Concern, Deployment, Errors, Failure, Histories, PostLock, Status
 
-__all__ = ["Case", "SIBoom", "ParameterError", "Deployment", "Histories", "PostLock", "Status"]
+__all__ = ["Case", "SIBoom", "ParameterError", "Deployment", "Histories", "PostLock", "Status", "Failure",
+           "Errors", "Caveat", "Concern"]

@@ -20,16 +20,89 @@ class Status(str, Enum):
     FAILED = "failed"          # the solver broke down or the motion blew up
 
 
-def undetermined_lock(theta_dot: float, resolution: float) -> str | None:
-    """The reason a crossing of pi/2 at rate theta_dot is no lock-up instant, or None.
+class Failure(Enum):
+    """Why a run FAILED, one member per cause (as diffrax's RESULTS): each carries the sentence a
+    person reads and whether it is ``transient`` (it may not recur on the same input, such as a
+    wall-clock limit: sweeps do not cache it).  The result's ``reason`` adds the particulars."""
+
+    def __new__(cls, code: str, message: str, transient: bool = False):
+        member = object.__new__(cls)
+        member._value_ = code
+        member.message = message
+        member.transient = transient
+        return member
+
+    BLOW_UP = "blow-up", "the motion grew without bound"
+    SINGULAR = "singular", "the mass matrix became singular"
+    SOLVER = "solver", "the solver broke down"
+    UNDETERMINED_LOCK = "undetermined-lock", "theta creeps to pi/2: the lock-up instant is set by round-off"
+    LOCKUP_LOST = "lockup-lost", "the lock-up crossing could not be located"
+    WALL_CLOCK = "wall-clock", "the wall-clock limit was reached", True
+    EXCEPTION = "exception", "the engine raised an exception", True
+    INVALID_RESULT = "invalid-result", "the engine's result breaks the result schema"
+
+
+class Concern(Enum):
+    """Kinds of warning a result may carry beside its status."""
+
+    FRAGILE_PASSAGE = "fragile-first-passage"    # theta came close to pi/2 before it crossed
+    CONSERVATION = "conservation"                # a law the level should keep was broken
+    ERROR_BAR = "error-bar"                      # the error estimate is above the accuracy target
+    RESOLUTION = "resolution"                    # an input at the edge of what the engine resolves
+
+
+@dataclass(frozen=True)
+class Caveat:
+    """One warning: its kind, a sentence, and where it applies (tau, margin: nan where none)."""
+
+    kind: Concern
+    message: str
+    tau: float = math.nan
+    margin: float = math.nan
+
+    def as_dict(self) -> dict:
+        return {"kind": self.kind.value, "message": self.message, "tau": _num(self.tau),
+                "margin": _num(self.margin)}
+
+
+QUANTITIES = ("tau_D", "w_lock", "theta_dot_lock", "v_lock", "M_R_peak")
+"""The scalar answers of a deployment that carry error estimates."""
+
+
+@dataclass(frozen=True)
+class Errors:
+    """Estimated absolute errors of a result's scalars (nan: not estimated), and how they were made."""
+
+    tau_D: float = math.nan
+    w_lock: float = math.nan
+    theta_dot_lock: float = math.nan
+    v_lock: float = math.nan
+    M_R_peak: float = math.nan
+    method: str = ""
+
+    def as_dict(self) -> dict:
+        return {**{q: _num(getattr(self, q)) for q in QUANTITIES}, "method": self.method}
+
+
+class RunFailure(Exception):
+    """Raised inside an engine where a run breaks down; the engine's entry point turns it into a
+    FAILED result once, at the top.  ``histories``: what was computed before it broke."""
+
+    def __init__(self, failure: Failure, reason: str, histories: "Histories | None" = None):
+        super().__init__(reason)
+        self.failure, self.reason, self.histories = failure, reason, histories
+
+
+def check_lock_rate(theta_dot: float, resolution: float) -> None:
+    """Raise RunFailure when a crossing of pi/2 at rate theta_dot is no lock-up instant.
 
     With heavy damping (zeta -> 1) theta creeps to pi/2 and overshoots it by ~exp(-zeta tau); once
     the rate at the crossing is below what the engine resolves (``resolution``, e.g. 1e3 times an
     integrator's absolute tolerance), the crossing time is set by round-off, not by the physics."""
     if theta_dot < resolution:
-        return (f"theta reached pi/2 at theta' = {theta_dot:.3g} < {resolution:g}, the engine's resolution: "
-                "it creeps to pi/2 and the crossing time is set by round-off (lock-up instant undetermined)")
-    return None
+        raise RunFailure(Failure.UNDETERMINED_LOCK, f"theta reached pi/2 at theta' = {theta_dot:.3g} < {resolution:g}, the engine's "
+                        "resolution: it creeps to pi/2 and the crossing time is set by round-off "
+                        "(lock-up instant undetermined)")
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,10 +141,10 @@ class PostLock:
 
 @dataclass(frozen=True, eq=False)
 class Deployment:
-    """What an engine returns for one case.  ``info`` is the engine's own record (discretisation,
-    solver counts); two keys mean the same for every engine: ``failure = "blow-up"`` (a failed
-    run whose motion grew without bound) and ``transient = True`` (a failure that may not recur,
-    such as a wall-clock limit: sweeps do not cache it)."""
+    """What an engine returns for one case.  ``failure`` says why a FAILED run failed (None
+    otherwise); ``errors`` the estimated errors of the scalars (None: not estimated);
+    ``warnings`` what the user should know beside the status; ``info`` the engine's own record
+    (discretisation, solver counts)."""
 
     case: Case
     model: str
@@ -84,10 +157,18 @@ class Deployment:
     histories: Histories | None = None
     post_lock: PostLock | None = None
     info: dict = field(default_factory=dict)
+    failure: Failure | None = None
+    errors: Errors | None = None
+    warnings: tuple[Caveat, ...] = ()
 
     @property
     def locked(self) -> bool:
         return self.status is Status.LOCKED
+
+    @property
+    def transient(self) -> bool:
+        """A failure that may not recur on the same input (not cached by sweeps)."""
+        return self.failure is not None and self.failure.transient
 
     def summary(self) -> dict:
         """Scalars of the result with the case, the engine and the versions that made them."""
@@ -95,11 +176,14 @@ class Deployment:
 
         out = {"model": self.model, "status": self.status.value, "reason": self.reason,
                "tau_D": _num(self.tau_D), "w_lock": _num(self.w_lock),
-               "theta_dot_lock": _num(self.theta_dot_lock), "v_lock": _num(self.v_lock)}
+               "theta_dot_lock": _num(self.theta_dot_lock), "v_lock": _num(self.v_lock),
+               "failure": None if self.failure is None else self.failure.value}
         if self.post_lock is not None:
             out["M_R_peak"] = _num(self.post_lock.M_R_peak)
             out["post_lock_window"] = self.post_lock.window
             out.update({f"post_lock_{k}": v for k, v in self.post_lock.info.items()})
+        out["errors"] = None if self.errors is None else self.errors.as_dict()
+        out["warnings"] = [w.as_dict() for w in self.warnings]
         out["case"] = self.case.as_dict()
         out["info"] = dict(self.info)
         out["provenance"] = provenance.stamp()

@@ -145,7 +145,7 @@ def get_engine(spec: str, *, post_lock_periods: float | None = None) -> Engine:
 
 def safe_run(engine: Engine, case: Case) -> Deployment:
     """Run one engine on one case; an exception becomes a failed result with its reason."""
-    from ..result import Status
+    from ..result import Failure, Status
 
     try:
         return engine(case)
@@ -153,4 +153,4 @@ def safe_run(engine: Engine, case: Case) -> Deployment:
         raise
     except Exception as exc:  # a broken engine is a recorded failure, not the end of a sweep
         return Deployment(case, engine.name, Status.FAILED, f"{type(exc).__name__}: {exc}",
-                          info={"transient": True})
+                          failure=Failure.EXCEPTION)

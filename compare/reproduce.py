@@ -25,6 +25,7 @@ import numpy as np
 
 from ..case import Case
 from ..provenance import stamp
+from ..result import Failure
 from ..reduced import closed_form as cf
 from .engines import ExudynEngine, ReducedEngine
 from .files import atomic_write, write_table
@@ -258,7 +259,7 @@ def beyond(criterion: str, row: dict, tau_Dr: float) -> bool:
     """Whether a point is past the threshold: its motion blew up, or (locked) its deflection at
     lock-up is large (criterion "deflection") or its deployment time has halved ("deploy_time")."""
     if row["status"] == "failed":
-        return row.get("info", {}).get("failure") == "blow-up"
+        return row.get("failure") == Failure.BLOW_UP.value
     if row["status"] != "locked":
         return False
     if criterion == "deflection":

@@ -3,7 +3,7 @@
 Each finished point is written at once to the cache (one JSON file per point, atomic), keyed by
 the engine's key (name, options, version and source hash) and the case, so an interrupted sweep
 resumes without recomputing and loses nothing.  A point whose engine fails is recorded with its
-reason and the sweep goes on; a failure marked transient (info["transient"]: an exception, a
+reason and the sweep goes on; a transient failure (boomdeploy.result.Failure: an exception, a
 wall-clock limit) is reported but not cached, so the next run tries it again.
 """
 from __future__ import annotations
@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..case import Case, ParameterError
+from ..result import Failure
 from .engines import Engine, safe_run
 from .files import atomic_write
 
@@ -79,7 +80,7 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
     def record(pairs):
         for key, r in pairs:
             done[key] = r
-            if cache is not None and not r.get("info", {}).get("transient"):
+            if cache is not None and not (r.get("failure") and Failure(r["failure"]).transient):
                 atomic_write(cache / f"{key}.json", json.dumps(r))
         bar.update(len(pairs))
 

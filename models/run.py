@@ -22,7 +22,8 @@ from scipy.linalg import eigh
 from scipy.optimize import brentq
 
 from boomdeploy.case import Case, ParameterError, positive, real
-from boomdeploy.result import Deployment, Histories, PostLock, Status, check_periods, undetermined_lock
+from boomdeploy.result import (Deployment, Failure, Histories, PostLock, RunFailure, Status, check_lock_rate,
+                               check_periods)
 
 from . import build as B
 
@@ -88,17 +89,16 @@ def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
     return ss
 
 
-def _solve(model: B.Model, ss) -> str | None:
-    """Run Exudyn's implicit solver; the failure reason or None."""
+def _solve(model: B.Model, ss) -> None:
+    """Run Exudyn's implicit solver; RunFailure(SOLVER) when it breaks down."""
     solver = exu.MainSolverImplicitSecondOrder()
     try:
         ok = solver.SolveSystem(model.mbs, ss)
     except Exception as err:   # Exudyn raises on singular Jacobians and similar
-        return f"Exudyn solver raised: {err}".strip()
+        raise RunFailure(Failure.SOLVER, f"Exudyn solver raised: {err}".strip()) from None
     if not ok:
-        return f"Exudyn solver failed at tau = {model.mbs.systemData.GetTime():.6g}: " \
-               f"{solver.GetErrorString()}".strip()
-    return None
+        raise RunFailure(Failure.SOLVER, f"Exudyn solver failed at tau = {model.mbs.systemData.GetTime():.6g}: "
+                                         f"{solver.GetErrorString()}".strip())
 
 
 class StepWatch:
@@ -120,12 +120,12 @@ class StepWatch:
             return False
         return True if self.go_on is None else self.go_on(self.sd.GetODE2Coordinates())
 
-    def solve(self, model, ss):
+    def solve(self, model, ss) -> None:
         ti = ss.timeIntegration       # the fixed step is the interval over the step count, <= dtau
         self.dtau = (ti.endTime - ti.startTime) / ti.numberOfSteps
         model.mbs.SetPostStepUserFunction(self)
         try:
-            return _solve(model, ss)
+            _solve(model, ss)
         finally:
             model.mbs.SetPostStepUserFunction(0)
 
@@ -156,12 +156,10 @@ def _state(model, configuration):
 
 
 def _step(model: B.Model, q, v, tau0, h, spectral_radius):
-    """One restarted step of size h from state (q, v) at tau0: (theta - pi/2, q1, v1) or a reason."""
+    """One restarted step of size h from state (q, v) at tau0: (theta - pi/2, q1, v1)."""
     model.set_initial(q, v)
     model.mbs.SetPostStepUserFunction(0)
-    reason = _solve(model, settings(h, tau0, tau0 + h, spectral_radius, spec=model.spec))
-    if reason:
-        return reason
+    _solve(model, settings(h, tau0, tau0 + h, spectral_radius, spec=model.spec))
     q1, v1 = _state(model, exu.ConfigurationType.Current)
     return model.outputs(q1, v1)[0] - math.pi / 2, q1, v1
 
@@ -170,34 +168,23 @@ def locate(model: B.Model, q, v, tau0, dtau, spectral_radius):
     """The step size h* in (0, 2 dtau] with theta(tau0 + h*) = pi/2, and the state there.
 
     theta(tau0) < pi/2 <= theta(tau0 + dtau) on the main run; the restarted step may differ
-    slightly, hence the bracket is widened to 2 dtau if needed.  Returns (h*, q*, v*) or a reason.
+    slightly, hence the bracket is widened to 2 dtau if needed.  Returns (h*, q*, v*).
     """
     hi = dtau
     for _ in range(2):
-        r = _step(model, q, v, tau0, hi, spectral_radius)
-        if isinstance(r, str):
-            return r
-        if r[0] >= 0:
+        if _step(model, q, v, tau0, hi, spectral_radius)[0] >= 0:
             break
         hi *= 2
     else:
-        return "lock-up crossing lost when the last step was redone"
-    failure = []
-
-    def f(h):
-        r = _step(model, q, v, tau0, h, spectral_radius)
-        if isinstance(r, str):
-            failure.append(r)
-            raise RuntimeError(r)
-        return r[0]
-
+        raise RunFailure(Failure.LOCKUP_LOST, "lock-up crossing lost when the last step was redone")
     lo = 1e-9 * dtau   # f(0) would be a zero-length step: theta(tau0) - pi/2 < 0 is known
     try:
-        h_star = brentq(f, lo, hi, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=60)
+        h_star = brentq(lambda h: _step(model, q, v, tau0, h, spectral_radius)[0], lo, hi, xtol=1e-13,
+                        rtol=4 * np.finfo(float).eps, maxiter=60)
     except RuntimeError:
-        return failure[0] if failure else "Brent iteration on the lock-up step did not converge"
-    r = _step(model, q, v, tau0, h_star, spectral_radius)
-    return r if isinstance(r, str) else (h_star, r[1], r[2])
+        raise RunFailure(Failure.LOCKUP_LOST, "Brent iteration on the lock-up step did not converge") from None
+    _, q1, v1 = _step(model, q, v, tau0, h_star, spectral_radius)
+    return h_star, q1, v1
 
 
 def latch(model: B.Model, q, v, settings_):
@@ -242,8 +229,8 @@ def locked_frequency(s: B.Spec) -> float:
 
 
 def post_lock(model: B.Model, tau_D: float, periods: float, dtau: float, spectral_radius: float,
-              deadline: float = math.inf):
-    """Vibration after lock-up for ``periods`` first-mode periods: PostLock, or a reason.
+              deadline: float = math.inf) -> PostLock:
+    """Vibration after lock-up for ``periods`` first-mode periods (RunFailure where it breaks down).
 
     M_R / (EI/L) two ways: EI times the curvature at the root of the first element (memo's
     M_R = EI W_ss(0)) and minus the lock's reaction torque on the root (the wall moment).
@@ -251,18 +238,20 @@ def post_lock(model: B.Model, tau_D: float, periods: float, dtau: float, spectra
     omega_1 = locked_frequency(model.spec)
     window = periods * 2 * math.pi / omega_1
     watch = StepWatch(model, dtau, tau_D + window, deadline)
-    reason = watch.solve(model, settings(dtau, tau_D, tau_D + window, spectral_radius, spec=model.spec))
-    if reason:
-        return reason
+    try:
+        watch.solve(model, settings(dtau, tau_D, tau_D + window, spectral_radius, spec=model.spec))
+    except RunFailure as err:
+        raise RunFailure(err.failure, f"post-lock-up: {err.reason}") from None
     if watch.timeout:
-        return "wall-clock limit reached"
+        raise RunFailure(Failure.WALL_CLOCK, f"post-lock-up: wall-clock limit reached at tau = "
+                                             f"{model.mbs.systemData.GetTime():.6g}")
     b, u = model.boom, model.spec.units
     kappa, torque = _sensor(model, "curvature"), _sensor(model, "lock")
     tau = tau_D + kappa[:, 0] - kappa[0, 0]
     M_R = b.side * u.EI * kappa[:, 1] / (u.EI / u.L)
     M_lock = -b.side * torque[:, -1] / (u.EI / u.L)
     if not (np.all(np.isfinite(M_R)) and np.all(np.isfinite(M_lock))):
-        return "post-lock-up motion is not finite"
+        raise RunFailure(Failure.BLOW_UP, "post-lock-up motion is not finite")
     peak = float(np.max(np.abs(M_R)))
     info = {"omega_1": omega_1, "M_R_peak_lock_torque": float(np.max(np.abs(M_lock))),
             "M_R_max_difference": float(np.max(np.abs(M_R - M_lock))), "reduced_steps": watch.reduced}
@@ -303,26 +292,33 @@ def simulate(model: B.Model, case: Case, *, dtau: float, tau_max: float,
     """Deploy a built model from rest, locate lock-up, latch, and optionally vibrate after it.
 
     Fixed steps dtau; only a step whose Newton diverges is halved (at most _MAX_HALVINGS times,
-    counted in info["reduced_steps"]); a Newton failure gives Status.FAILED with Exudyn's reason;
-    wall_limit [s] bounds deployment plus post-lock-up run (checked once per step).
+    counted in info["reduced_steps"]); a breakdown gives Status.FAILED with its Failure and
+    Exudyn's reason; wall_limit [s] bounds deployment plus post-lock-up run (checked once per step).
     """
     start = time.perf_counter()
     s = model.spec
     info = {"n_el": s.n_el, "dtau": dtau, "axial_factor": s.axial_factor, "full": s.full,
             "spectral_radius": spectral_radius, "latch": "rigid-plastic" if s.latch.rigid else
             f"compliant k={s.latch.stiffness} c={s.latch.damping}", "n_ode2": model.mbs.systemData.ODE2Size()}
+    try:
+        fields = _run(model, info, dtau=dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
+                      spectral_radius=spectral_radius, deadline=start + wall_limit)
+    except RunFailure as err:
+        fields = {"status": Status.FAILED, "reason": err.reason, "failure": err.failure,
+                  "histories": err.histories}
+    info["wall_time_s"] = time.perf_counter() - start
+    return Deployment(case=case, model="exudyn", info=info, **fields)
 
-    def result(status, reason, **kw):
-        info["wall_time_s"] = time.perf_counter() - start
-        return Deployment(case=case, model="exudyn", status=status, reason=reason, info=info, **kw)
 
+def _run(model: B.Model, info: dict, *, dtau, tau_max, post_lock_periods, spectral_radius, deadline) -> dict:
+    """The stages of ``simulate``: the Deployment's fields, or RunFailure."""
+    s = model.spec
     model.set_deployed(locked=False)
     q0 = np.zeros(model.mbs.systemData.ODE2Size())
     model.set_initial(q0, q0)
     _set_pendulum_start_acceleration(model)
     i_slope_y = int(model.node_indices(model.boom.nodes[0])[3])
     i_tip = [int(i) for i in model.node_indices(model.boom.nodes[-1])[:2]]
-    deadline = start + wall_limit
     state = {"blown": False}
     sd = model.mbs.systemData
 
@@ -335,43 +331,43 @@ def simulate(model: B.Model, case: Case, *, dtau: float, tau_max: float,
         return sy > 0
 
     watch = StepWatch(model, dtau, tau_max, deadline, before_lockup)
-    reason = watch.solve(model, settings(dtau, 0.0, tau_max, spectral_radius, spec=s, from_rest=True))
-    info["reduced_steps"] = watch.reduced
-    if reason:
-        q = np.asarray(sd.GetODE2Coordinates())
-        if not np.all(np.abs(q) < _BLOW_UP):
-            reason = f"motion blew up (|coordinate| > {_BLOW_UP} L): {reason}"
-            info["failure"] = "blow-up"
-        return result(Status.FAILED, reason)
-    if watch.timeout:
-        info["transient"] = True                              # machine-dependent: sweeps retry it
-        return result(Status.FAILED, f"wall-clock limit {wall_limit:g} s reached at tau = "
-                                     f"{sd.GetTime():.6g} before lock-up", histories=_histories(model, 0.0))
+    try:
+        watch.solve(model, settings(dtau, 0.0, tau_max, spectral_radius, spec=s, from_rest=True))
+    except RunFailure as err:
+        if not np.all(np.abs(np.asarray(sd.GetODE2Coordinates())) < _BLOW_UP):
+            raise RunFailure(Failure.BLOW_UP, f"motion blew up (|coordinate| > {_BLOW_UP} L): {err.reason}") from None
+        raise
+    finally:
+        info["reduced_steps"] = watch.reduced
     hist = _histories(model, 0.0)
+    if watch.timeout:
+        raise RunFailure(Failure.WALL_CLOCK, f"wall-clock limit reached at tau = {sd.GetTime():.6g} before "
+                                             "lock-up", hist)
     if state["blown"] or not np.all(np.isfinite(hist.w)):
-        info["failure"] = "blow-up"
-        return result(Status.FAILED, f"motion blew up (|coordinate| > {_BLOW_UP} L) "
-                                     f"near tau = {hist.tau[-1]:.4g}", histories=hist)
+        raise RunFailure(Failure.BLOW_UP, f"motion blew up (|coordinate| > {_BLOW_UP} L) near tau = "
+                                          f"{hist.tau[-1]:.4g}", hist)
     if hist.theta[-1] < math.pi / 2:
-        return result(Status.NO_LOCKUP, f"theta stayed below pi/2 up to tau_max = {tau_max}",
-                      histories=hist)
+        return {"status": Status.NO_LOCKUP, "reason": f"theta stayed below pi/2 up to tau_max = {tau_max}",
+                "histories": hist}
     # Redo the step that crossed pi/2 from its start state, landing on the crossing.
     hist = Histories(*(getattr(hist, f)[:-1] for f in ("tau", "theta", "v", "w")))
     q_n, v_n = _state(model, exu.ConfigurationType.StartOfStep)
     tau_n = float(hist.tau[-1])
-    r = locate(model, q_n, v_n, tau_n, dtau, spectral_radius)
-    if isinstance(r, str):
-        return result(Status.FAILED, r, histories=hist)
-    h_star, q, v = r
+    try:
+        h_star, q, v = locate(model, q_n, v_n, tau_n, dtau, spectral_radius)
+    except RunFailure as err:
+        raise RunFailure(err.failure, err.reason, hist) from None
     tau_D = tau_n + h_star
     theta, theta_dot, v_L, w_L = model.outputs(q, v)
     hist = _join(hist, Histories(np.array([tau_n, tau_D]), np.array([hist.theta[-1], theta]),
                                  np.array([hist.v[-1], v_L]), np.array([hist.w[-1], w_L])))
     info["lockup_residual"] = theta - math.pi / 2
     info["lockup_last_step"] = h_star
-    creep = undetermined_lock(theta_dot, _LOCK_RESOLUTION)
-    if creep:
-        return result(Status.FAILED, creep, histories=hist)
+    try:
+        check_lock_rate(theta_dot, _LOCK_RESOLUTION)
+    except RunFailure as err:
+        raise RunFailure(err.failure, err.reason, hist) from None
+    lock = {"tau_D": tau_D, "w_lock": w_L, "theta_dot_lock": theta_dot, "v_lock": v_L}
 
     ss = settings(dtau, tau_D, tau_D + 1.0, spectral_radius, spec=s)
     v_plus, e_lost = latch(model, q, v, ss)
@@ -380,14 +376,13 @@ def simulate(model: B.Model, case: Case, *, dtau: float, tau_max: float,
     model.set_initial(q, v_plus)
     pl = None
     if post_lock_periods is not None:
-        r = post_lock(model, tau_D, post_lock_periods, dtau, spectral_radius, deadline)
-        if isinstance(r, str):
-            info["transient"] = r.startswith("wall-clock")     # machine-dependent: sweeps retry it
-            return result(Status.FAILED, f"post-lock-up: {r}", tau_D=tau_D, w_lock=w_L,
-                          theta_dot_lock=theta_dot, v_lock=v_L, histories=hist)
-        pl = r
-    return result(Status.LOCKED, f"theta reached pi/2 at tau = {tau_D:.12g}", tau_D=tau_D, w_lock=w_L,
-                  theta_dot_lock=theta_dot, v_lock=v_L, histories=hist, post_lock=pl)
+        try:
+            pl = post_lock(model, tau_D, post_lock_periods, dtau, spectral_radius, deadline)
+        except RunFailure as err:     # the deployment stands; what failed came after it
+            return {"status": Status.FAILED, "reason": err.reason, "failure": err.failure, **lock,
+                    "histories": hist}
+    return {"status": Status.LOCKED, "reason": f"theta reached pi/2 at tau = {tau_D:.12g}", **lock,
+            "histories": hist, "post_lock": pl}
 
 
 def _mass(model, ss):

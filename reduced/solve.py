@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..case import Case, ParameterError, positive
-from ..result import Deployment, Histories, Status, undetermined_lock
+from ..result import Deployment, Failure, Histories, RunFailure, Status, check_lock_rate
 from ._generated import LEVELS, PRINTED, SYSTEM_ID, SYSTEMS
 from .integrate import (BLOW_UP, LOCKED, NO_LOCKUP, NOT_FINITE, STEP_UNDERFLOW, TOO_MANY_STEPS,
                         deploy_compiled, dense)
@@ -79,17 +79,20 @@ def deploy(case: Case, level: str = "f4", tol: Tolerances = Tolerances()) -> Dep
         status, ts, ys, Fs, n_rhs = deploy_compiled(sid, p, tol.rtol, tol.atol, tol.tau_max, tol.w_max,
                                                     tol.max_steps)
     except ZeroDivisionError:
-        return Deployment(case, level, Status.FAILED, "the mass matrix became singular (a zero pivot)")
+        return Deployment(case, level, Status.FAILED, "the mass matrix became singular (a zero pivot)",
+                          failure=Failure.SINGULAR)
     t, y = float(ts[-1]), ys[-1]
     hist = _histories(ts, ys, Fs, tol.dtau_out)
-    creep = undetermined_lock(float(y[3]), 1e3 * tol.atol) if status == LOCKED else None
-    if creep:
-        return Deployment(case, level, Status.FAILED, creep, histories=hist)
     if status != LOCKED:
         reason = _REASON[status].format(t=t, w=y[2], td=y[3], **dataclasses.asdict(tol))
-        kind = Status.NO_LOCKUP if status == NO_LOCKUP else Status.FAILED
-        info = {"failure": "blow-up"} if status in (BLOW_UP, STEP_UNDERFLOW, NOT_FINITE) else {}
-        return Deployment(case, level, kind, reason, histories=hist, info=info)
+        if status == NO_LOCKUP:
+            return Deployment(case, level, Status.NO_LOCKUP, reason, histories=hist)
+        failure = Failure.SOLVER if status == TOO_MANY_STEPS else Failure.BLOW_UP
+        return Deployment(case, level, Status.FAILED, reason, histories=hist, failure=failure)
+    try:
+        check_lock_rate(float(y[3]), 1e3 * tol.atol)
+    except RunFailure as err:
+        return Deployment(case, level, Status.FAILED, err.reason, histories=hist, failure=err.failure)
     return Deployment(case, level, Status.LOCKED, "theta reached pi/2", tau_D=t, w_lock=float(y[2]),
                       theta_dot_lock=float(y[3]), v_lock=float(y[1]), histories=hist,
                       info={"state_lock": [float(x) for x in y], "rtol": tol.rtol, "atol": tol.atol,

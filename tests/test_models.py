@@ -7,6 +7,7 @@ from scipy.linalg import null_space
 from scipy.optimize import brentq
 
 from boomdeploy import Case, ParameterError, Status
+from boomdeploy.result import Failure, RunFailure
 from boomdeploy.models import Latch, build_model, deploy, spec
 from boomdeploy.models import run
 
@@ -189,7 +190,12 @@ def _first_steps(model, ss, n_steps):
     ss.timeIntegration.endTime = n_steps * 2e-3
     ss.timeIntegration.numberOfSteps = n_steps
     model.set_deployed(locked=False)
-    return run._solve(model, ss) is None
+    try:
+        run._solve(model, ss)
+    except RunFailure as err:
+        assert err.failure is Failure.SOLVER
+        return False
+    return True
 
 
 def test_fine_mesh_newton_needs_the_round_off_scaled_tolerance():
