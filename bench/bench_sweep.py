@@ -40,7 +40,7 @@ def main():
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
     print(f"cores: {os.cpu_count()}")
-    engines = [ExudynEngine(n_el=8, dtau=1e-3)]
+    engines = [ExudynEngine(n_el=8, dtau=1e-3, estimate=False)]
     cases = [Case(k) for k in np.geomspace(0.01, 10, args.points)]
     engines[0](cases[0])                    # imports and caches in this process (inherited by fork)
     t1, t2, c1, c2 = [], [], [], []
@@ -59,7 +59,7 @@ def main():
           f"{statistics.median(c2):.2f}: the pool's extra work is their difference")
 
     cases = [Case(k) for k in np.geomspace(0.01, 10, 200)]
-    t, res = timed([ExudynEngine(n_el=16, dtau=1e-3)], cases, 2)
+    t, res = timed([ExudynEngine(n_el=16, dtau=1e-3, estimate=False)], cases, 2)
     me = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     child = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     print(f"2. Exudyn sweep, 200 points, n_el = 16, 2 workers: {t:.1f} s, {len(res.failures)} without lock-up; "

@@ -50,6 +50,21 @@ def nonnegative(name: str, value) -> float:
     return x
 
 
+def rigid_tau_D(zeta: float) -> float:
+    """Lock-up time of the damped rigid boom on a fixed hub, the first pi/2 of the exact
+    theta'' + 2 zeta theta' + theta = pi/2 from rest: (pi/2 + arcsin zeta) / sqrt(1 - zeta^2).
+
+    The memo's eq (8), pi / (2 sqrt(1 - zeta^2)), is the root of its approximate theta_r
+    (docs/errata.md, E6)."""
+    return (math.pi / 2 + math.asin(zeta)) / math.sqrt(1 - zeta**2)
+
+
+TAU_LIMIT_FACTOR = 3.0
+"""The no-lock-up limit is at least this many damped rigid lock-up times (rigid_tau_D): a free
+hub only shortens the rigid time, and flexible booms below the threshold lock within a few
+percent of it (docs/reproduce.md), so a case still unlocked by then does not lock."""
+
+
 @dataclass(frozen=True)
 class Case:
     """One deployment case in the memo's nondimensional parameters (validated on construction)."""
@@ -72,6 +87,11 @@ class Case:
     def H1(self) -> float:
         """H_1 = 1/3 + m_T (Appendix): the rigid boom's inertia about the root over mbar_B L^2."""
         return 1.0 / 3.0 + self.m_T
+
+    def tau_limit(self, floor: float) -> float:
+        """The default no-lock-up limit of an engine: max(floor, TAU_LIMIT_FACTOR rigid_tau_D(zeta)),
+        so that heavy damping (zeta -> 1, tau_Dr -> inf) never reads as no lock-up."""
+        return max(floor, TAU_LIMIT_FACTOR * rigid_tau_D(self.zeta))
 
     @property
     def fixed_hub(self) -> bool:

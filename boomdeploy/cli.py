@@ -49,8 +49,16 @@ def _parser() -> argparse.ArgumentParser:
     _add_case_arguments(run)
     run.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS",
                      help="also solve the post-lock-up vibration for this many periods of its first mode")
-    run.add_argument("--n-el", dest="n_el", type=int, default=16, help="Exudyn: number of cable elements")
-    run.add_argument("--dtau", type=_number, default=1e-3, help="Exudyn: time step in tau")
+    run.add_argument("--n-el", dest="n_el", type=int,
+                     help="Exudyn: cable elements per boom (default: chosen and refined to --tol-*)")
+    run.add_argument("--dtau", type=_number, help="Exudyn: time step in tau (default: chosen and refined)")
+    run.add_argument("--tol-tau-D", dest="tol_tau_D", type=_number, default=1e-3,
+                     help="Exudyn: target error bar of tau_D when --n-el/--dtau are not given (default 1e-3)")
+    run.add_argument("--tol-w-lock", dest="tol_w_lock", type=_number, default=2e-3,
+                     help="Exudyn: target error bar of w_lock/L (default 2e-3)")
+    run.add_argument("--tau-max", dest="tau_max", type=_number,
+                     help="no lock-up by this tau is status no-lockup (default: 3 damped rigid lock-up "
+                          "times, at least 10 for Exudyn and 100 for the reduced levels)")
     run.add_argument("--json", action="store_true", help="print one JSON object")
 
     cmp_ = sub.add_parser("compare", help="one case on several models: the error table against the first")
@@ -89,8 +97,11 @@ def _run(args) -> int:
     _check_post_lock(args.post_lock)
     from .compare.engines import ExudynEngine, ReducedEngine
 
-    engine = ExudynEngine(args.n_el, args.dtau, args.post_lock) if args.model == "exudyn" else \
-        ReducedEngine(args.model, args.post_lock)
+    if args.model == "exudyn":
+        engine = ExudynEngine(args.n_el, args.dtau, args.post_lock, tau_max=args.tau_max,
+                              tol_tau_D=args.tol_tau_D, tol_w_lock=args.tol_w_lock)
+    else:
+        engine = ReducedEngine(args.model, args.post_lock, tau_max=args.tau_max)
     summary = engine(case).summary()
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -222,10 +233,12 @@ def format_table(summary: dict) -> str:
     """A readable two-column table of a result summary."""
     rows = [("model", summary["model"]), ("status", summary["status"]), ("reason", summary["reason"])]
     rows += [(k, v) for k, v in summary["case"].items()]
+    errors = summary.get("errors") or {}
     for key in ("tau_D", "w_lock", "theta_dot_lock", "v_lock", "M_R_peak"):
         if key in summary:
-            v = summary[key]
-            rows.append((key, "-" if v is None else f"{v:.10g}"))
+            v, e = summary[key], errors.get(key)
+            rows.append((key, "-" if v is None else f"{v:.10g}" + ("" if e is None else f" +- {e:.2g}")))
+    rows += [("warning", w["message"]) for w in summary.get("warnings", [])]
     rows.append(("boomdeploy", summary["provenance"]["boomdeploy"]))
     width = max(len(str(k)) for k, _ in rows)
     return "\n".join(f"{str(k):<{width}}  {v}" for k, v in rows)

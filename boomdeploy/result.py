@@ -115,6 +115,32 @@ class Histories:
     w: np.ndarray
 
 
+FRAGILE_MARGIN = 0.01
+"""rad: a maximum of theta this close below pi/2 before the lock-up makes the first passage
+fragile.  Ten times the default Exudyn answer's theta error (~1e-3 rad, docs/models.md), so a
+change of discretisation or of the parameters that is small for every other output can turn
+that maximum into the crossing: tau_D then jumps by a large part of a flexural period."""
+
+
+def fragile_passage(h: Histories, margin: float = FRAGILE_MARGIN) -> Caveat | None:
+    """A warning when theta had a local maximum within ``margin`` below pi/2 before it crossed
+    (the nearest such miss), else None.  Reads the sampled history: the samples' spacing must
+    resolve the flexural ripple (every engine's histories do)."""
+    th = np.asarray(h.theta)
+    if len(th) < 3:
+        return None
+    i = np.flatnonzero((th[1:-1] >= th[:-2]) & (th[1:-1] > th[2:])) + 1      # interior maxima
+    i = i[(th[i] < np.pi / 2) & (np.pi / 2 - th[i] < margin)]
+    if len(i) == 0:
+        return None
+    j = i[np.argmax(th[i])]
+    gap = float(np.pi / 2 - th[j])
+    return Caveat(Concern.FRAGILE_PASSAGE,
+                  f"fragile first passage: theta came within {gap:.2g} rad of pi/2 at tau = {h.tau[j]:.4g} "
+                  f"before it crossed (margin {margin:g} rad); a small change of discretisation or parameters "
+                  "can move tau_D by a large part of a flexural period", tau=float(h.tau[j]), margin=gap)
+
+
 MAX_PERIODS = 100.0
 """Longest post-lock-up window, in periods of the locked boom's first mode (every engine)."""
 

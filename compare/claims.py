@@ -228,7 +228,7 @@ def one_mode_vs_full(run):
     n, dt = run.plan.exudyn[-1]
     for k, style in ((0.1, "-"), (0.5, "--")):
         case = Case(k, zeta=0.0)
-        pair = {"f4": ReducedEngine("f4")(case), "exudyn": ExudynEngine(n, dt)(case)}
+        pair = {"f4": ReducedEngine("f4")(case), "exudyn": ExudynEngine(n, dt, estimate=False)(case)}
         row = {"k": k, "omega_2_one_mode": cf.coupled_frequencies(case)[1]}
         for name, r in pair.items():
             h = r.histories

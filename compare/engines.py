@@ -40,6 +40,7 @@ class ReducedEngine:
 
     level: str = "f4"
     post_lock_periods: float | None = None
+    tau_max: float | None = None
 
     def __post_init__(self):
         from ..reduced import check_level
@@ -53,23 +54,30 @@ class ReducedEngine:
     @property
     def key(self) -> str:
         v = stamp()
-        return _key(self.name, {"post_lock_periods": self.post_lock_periods},
+        return _key(self.name, {"post_lock_periods": self.post_lock_periods, "tau_max": self.tau_max},
                     f"{v['boomdeploy']}+{v['source']}+numba{v['numba']}")
 
     def __call__(self, case: Case) -> Deployment:
-        from ..reduced import deploy
+        from ..reduced import Tolerances, deploy
 
-        return deploy(case, self.level, post_lock_periods=self.post_lock_periods)
+        return deploy(case, self.level, post_lock_periods=self.post_lock_periods,
+                      tol=Tolerances(tau_max=self.tau_max))
 
 
 @dataclass(frozen=True)
 class ExudynEngine:
-    """The full flexible multibody model (boomdeploy.models)."""
+    """The full flexible multibody model (boomdeploy.models): error bars from a second
+    discretisation; n_el and dtau None: refined to the accuracy target ``tol_tau_D``,
+    ``tol_w_lock``; estimate False: one run, no error bars."""
 
-    n_el: int = 16
-    dtau: float = 1e-3
+    n_el: int | None = None
+    dtau: float | None = None
     post_lock_periods: float | None = None
     full: bool = False
+    estimate: bool = True
+    tau_max: float | None = None
+    tol_tau_D: float = 1e-3
+    tol_w_lock: float = 2e-3
 
     @property
     def name(self) -> str:
@@ -78,15 +86,15 @@ class ExudynEngine:
     @property
     def key(self) -> str:
         v = stamp()
-        return _key(self.name, {"n_el": self.n_el, "dtau": self.dtau, "full": self.full,
-                                "post_lock_periods": self.post_lock_periods},
-                    f"{v['boomdeploy']}+{v['source']}+exudyn{v['exudyn']}")
+        options = {f: getattr(self, f) for f in self.__dataclass_fields__}
+        return _key(self.name, options, f"{v['boomdeploy']}+{v['source']}+exudyn{v['exudyn']}")
 
     def __call__(self, case: Case) -> Deployment:
-        from ..models import deploy
+        from ..models import Accuracy, deploy
 
         return deploy(case, n_el=self.n_el, dtau=self.dtau, post_lock_periods=self.post_lock_periods,
-                      full=self.full)
+                      full=self.full, estimate=self.estimate, tau_max=self.tau_max,
+                      tol=Accuracy(tau_D=self.tol_tau_D, w_lock=self.tol_w_lock))
 
 
 @dataclass(frozen=True)
@@ -121,7 +129,8 @@ def _option(text: str):
 
 
 def get_engine(spec: str, *, post_lock_periods: float | None = None) -> Engine:
-    """An engine from a CLI word: a level name ("f4", "rigid", ...) or "exudyn[:n_el=32:dtau=5e-4]"."""
+    """An engine from a CLI word: a level name ("f4", "rigid", ...) or "exudyn[:n_el=32:dtau=5e-4]"
+    (options: the fields of ExudynEngine)."""
     from ..reduced import LEVELS, PRINTED
 
     name, *opts = spec.strip().split(":")
@@ -136,9 +145,10 @@ def get_engine(spec: str, *, post_lock_periods: float | None = None) -> Engine:
             raise ParameterError(f"the reduced level {name!r} takes no options, got {sorted(options)}")
         return ReducedEngine(name, post_lock_periods)
     if name == "exudyn":
-        unknown = set(options) - {"n_el", "dtau", "full"}
+        known = set(ExudynEngine.__dataclass_fields__) - {"post_lock_periods"}
+        unknown = set(options) - known
         if unknown:
-            raise ParameterError(f"unknown exudyn option(s) {sorted(unknown)}; known: n_el, dtau, full")
+            raise ParameterError(f"unknown exudyn option(s) {sorted(unknown)}; known: {', '.join(sorted(known))}")
         return ExudynEngine(post_lock_periods=post_lock_periods, **options)
     raise ParameterError(f"unknown model {name!r}; known: {', '.join(LEVELS + PRINTED)}, exudyn")
 

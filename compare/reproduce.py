@@ -140,7 +140,7 @@ def deployment_data(run: Run):
     """tau_D and w_lock on the k grid for the five levels and every Exudyn discretisation."""
     cases = [Case(k) for k in run.plan.k_grid]
     red = run.sweep([ReducedEngine(l) for l in LEVELS5], cases)
-    exu = run.sweep([ExudynEngine(n, dt) for n, dt in run.plan.exudyn], cases)
+    exu = run.sweep([ExudynEngine(n, dt, estimate=False) for n, dt in run.plan.exudyn], cases)
     return red, exu
 
 
@@ -161,7 +161,7 @@ def do_figs56(run: Run, red, exu):
     td = {m: col(m, "tau_D") for m in LEVELS5}
     w_signed = {m: col(m, "w_lock") for m in LEVELS5}
     wl = {m: np.abs(w) for m, w in w_signed.items()}
-    keys = [ExudynEngine(n, dt).key for n, dt in run.plan.exudyn]
+    keys = [ExudynEngine(n, dt, estimate=False).key for n, dt in run.plan.exudyn]
     band_t = _band(exu, keys, ks, "tau_D")
     band_w_signed = _band(exu, keys, ks, "w_lock")
     band_w = (band_w_signed[0], *np.sort(np.abs(np.array(band_w_signed[1:3])), axis=0), np.abs(band_w_signed[3]))
@@ -215,8 +215,8 @@ def do_fig8(run: Run):
     f4_0 = ReducedEngine("f4")(Case(k))
     f4_d = ReducedEngine("f4")(Case(k, zeta=z))
     n, dt = run.plan.exudyn[-1]
-    ex_0 = ExudynEngine(n, dt)(Case(k))
-    ex_d = ExudynEngine(n, dt)(Case(k, zeta=z))
+    ex_0 = ExudynEngine(n, dt, estimate=False)(Case(k))
+    ex_d = ExudynEngine(n, dt, estimate=False)(Case(k, zeta=z))
     tau = np.linspace(0, cf.rigid_tau_D(z), 500)
     curves = [("rigid assumption, 2 % damping (exact)", tau, cf.rigid_theta(tau, z), {"color": "tab:gray", "ls": "--"}),
               ("flexible, undamped ($f_4$)", f4_0.histories.tau, f4_0.histories.theta, {"color": "tab:red"}),
@@ -234,7 +234,7 @@ def do_fig9(run: Run):
     ks = list(run.plan.k_moment)
     p = run.plan.post_lock_periods
     engines = [ReducedEngine("f4", p), ReducedEngine("rigid", p)] + \
-              [ExudynEngine(n, dt, post_lock_periods=p) for n, dt in run.plan.exudyn]
+              [ExudynEngine(n, dt, post_lock_periods=p, estimate=False) for n, dt in run.plan.exudyn]
     rows = run.sweep(engines, [Case(k) for k in ks])
     f4_rows, rig_rows = _by(rows, "f4"), _by(rows, "rigid")
     f4 = np.array([_val(f4_rows.get(k), "M_R_peak") for k in ks])
@@ -303,7 +303,7 @@ def do_threshold_map(run: Run):
     cells = [(mr, mt) for mt in run.plan.map_m_T for mr in run.plan.map_m_R]
     n, dt = run.plan.exudyn_map
     engines = {"f4": lambda: ReducedEngine("f4"), "linear": lambda: ReducedEngine("linear"),
-               "exudyn": lambda: ExudynEngine(n, dt)}
+               "exudyn": lambda: ExudynEngine(n, dt, estimate=False)}
     maps = {(name, crit): m for name, make in engines.items() for crit, m in threshold(run, make, cells).items()}
     for (name, crit), m in maps.items():
         grid = [[m[(mr, mt)] for mr in run.plan.map_m_R] for mt in run.plan.map_m_T]

@@ -1,9 +1,12 @@
 """Exudyn flexible multibody model of the deploying booms (ANCF cable elements).
 
-``deploy(case, ...)`` gives a ``Deployment`` on the memo's tau; ``spec``/``build_model``/``simulate``
-are the builder API for scenarios of one's own (see docs/models.md).
+``deploy(case, ...)`` gives a ``Deployment`` on the memo's tau with error bars (models/accuracy.py);
+``spec``/``build_model``/``simulate`` are the builder API for scenarios of one's own (see
+docs/models.md).
 """
-from .build import Latch, Model, Spec, Units, build_model, spec, units
-from .run import deploy, simulate
+from .accuracy import Accuracy, Discretisation, deploy
+from .build import Latch, Model, Spec, Units, axial_factor_for, build_model, spec, units
+from .run import simulate
 
-__all__ = ["deploy", "simulate", "spec", "build_model", "Spec", "Latch", "Model", "Units", "units"]
+__all__ = ["deploy", "Accuracy", "Discretisation", "simulate", "spec", "build_model", "Spec", "Latch", "Model",
+           "Units", "units", "axial_factor_for"]

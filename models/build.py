@@ -82,18 +82,39 @@ class Spec:
 
     units: Units
     n_el: int = 16
-    axial_factor: float = 1e5          # EA L^2 / EI: high enough that the boom is inextensible
+    axial_factor: float = 1e5          # EA L^2 / EI; spec() sets axial_factor_for(k) (inextensible)
     full: bool = False                 # two booms on one free hub (else the symmetric half)
     hub_radius: float = 0.1            # only sets the full model's hub inertia m r^2 / 2
     spring_law: Callable[[float, float], float] | None = None
     latch: Latch = field(default_factory=Latch)
 
 
+AXIAL_STRAIN = 3e-6
+"""Target of the centrifugal axial strain, which scales as m_B theta'^2 L / EA ~ k / axial_factor
+in these units (m_B = k/H1, EI = 1): measured, tau_D at k = 100 is 0.6996 with EA L^2/EI = 1e5,
+0.8019 with 1e6, 0.8047 with 1e7 and 0.8044 with 1e8 (n_el 64-128, zeta = 0.02), and at k = 30,
+0.5154, 0.5120, 0.5140, 0.5140; with axial_factor = k / AXIAL_STRAIN the answers move by < 5e-4
+when it grows 10x (docs/models.md, "Axial stiffness")."""
+AXIAL_MIN = 1e3
+"""Floor of axial_factor: at EA L^2/EI = 1e2 the cable no longer converges (measured: Newton fails
+at k = 1e-7 and 1e-8), at 1e3 it agrees with 1e5 within 3e-5 in tau_D and w_lock at k = 0.01."""
+
+
+def axial_factor_for(k: float) -> float:
+    """EA L^2 / EI for stiffness parameter k: the same small axial strain at every k, so the
+    boom is inextensible where k is large and the axial terms' round-off (~ EA) stays far below
+    the driving torque k pi/2 where k is small (see run.residual_floor)."""
+    return max(AXIAL_MIN, k / AXIAL_STRAIN)
+
+
 def spec(case: Case, **options) -> Spec:
-    """A Spec for ``case``; options are Spec fields (m_tip etc. can be changed via units)."""
+    """A Spec for ``case``; options are Spec fields (m_tip etc. can be changed via units);
+    axial_factor None or absent: axial_factor_for(case.k)."""
     unknown = set(options) - (set(Spec.__dataclass_fields__) - {"units"})
     if unknown:
         raise ParameterError(f"unknown option(s) {sorted(unknown)}")
+    if options.get("axial_factor") is None:
+        options["axial_factor"] = axial_factor_for(case.k)
     s = Spec(units=units(case), **options)
     check(s)
     return s

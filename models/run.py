@@ -1,7 +1,8 @@
 """Deployment, lock-up location, latch and post-lock-up vibration of a built Model.
 
-``deploy(case, ...)`` is the public entry point; ``simulate(model, ...)`` runs a Model from the
-builder (``build_model(spec(case, ...))``) so a user can change the scenario first.
+``simulate(model, ...)`` runs one discretisation of a Model from the builder
+(``build_model(spec(case, ...))``), so a user can change the scenario first; ``accuracy.deploy``
+is the public entry point, with error bars from a second discretisation.
 
 Lock-up (memo: "when the boom root has deployed through a 90 degree angle the root joint is
 assumed to lock-up and become perfectly rigid"): the integration stops after the first step whose
@@ -23,7 +24,7 @@ from scipy.optimize import brentq
 
 from boomdeploy.case import Case, ParameterError, positive, real
 from boomdeploy.result import (Deployment, Failure, Histories, PostLock, RunFailure, Status, check_lock_rate,
-                               check_periods)
+                               check_periods, fragile_passage)
 
 from . import build as B
 
@@ -34,7 +35,7 @@ _NEWTON_RTOL = 1e-6     # Newton relative tolerance: 1e-8 (Exudyn's default) cos
                         # (tests/test_models.py::test_newton_tolerance_is_converged)
 _NEWTON_ATOL = 1e-10    # Newton absolute tolerance (Exudyn default), raised to the round-off floor
 _FLOOR_FACTOR = 10.0    # absolute tolerance / estimated round-off floor of the residual
-_WALL_LIMIT = 600.0     # s: default wall-clock guard of one deployment run
+WALL_LIMIT = 600.0      # s: default wall-clock guard of one deployment run
 _MAX_HALVINGS = 6       # fallback step halvings of a step whose Newton diverges
 
 
@@ -288,7 +289,7 @@ def _set_pendulum_start_acceleration(model: B.Model) -> None:
 
 def simulate(model: B.Model, case: Case, *, dtau: float, tau_max: float,
              post_lock_periods: float | None = None, spectral_radius: float = 0.8,
-             wall_limit: float = _WALL_LIMIT) -> Deployment:
+             wall_limit: float = WALL_LIMIT) -> Deployment:
     """Deploy a built model from rest, locate lock-up, latch, and optionally vibrate after it.
 
     Fixed steps dtau; only a step whose Newton diverges is halved (at most _MAX_HALVINGS times,
@@ -381,39 +382,16 @@ def _run(model: B.Model, info: dict, *, dtau, tau_max, post_lock_periods, spectr
         except RunFailure as err:     # the deployment stands; what failed came after it
             return {"status": Status.FAILED, "reason": err.reason, "failure": err.failure, **lock,
                     "histories": hist}
+    fragile = fragile_passage(hist)
     return {"status": Status.LOCKED, "reason": f"theta reached pi/2 at tau = {tau_D:.12g}", **lock,
-            "histories": hist, "post_lock": pl}
+            "histories": hist, "post_lock": pl, "warnings": (fragile,) if fragile else ()}
 
 
 def _mass(model, ss):
     return model.mbs.ComputeLinearizedSystem(ss)[0]
 
 
-def deploy(case: Case, *, n_el: int = 16, dtau: float = 1e-3, tau_max: float = 10.0,
-           post_lock_periods: float | None = None, full: bool = False, axial_factor: float = 1e5,
-           spectral_radius: float = 0.8, wall_limit: float = _WALL_LIMIT,
-           **builder_options) -> Deployment:
-    """Exudyn deployment of ``case`` on the memo's nondimensional time tau.
-
-    n_el ANCF cable elements per boom, fixed step dtau (tau units), stop at tau_max without
-    lock-up (NO_LOCKUP); post_lock_periods: window after lock-up in first-mode periods of the
-    locked boom (None: no post-lock-up run); full: both booms on one hub (else the half model);
-    axial_factor: EA L^2/EI; spectral_radius: generalized-alpha rho_inf; wall_limit: wall-clock
-    guard of the deployment run in s (FAILED when reached); builder_options: other
-    ``build.Spec`` fields (spring_law, latch, hub_radius).
-    """
-    if not isinstance(case, Case):
-        raise ParameterError(f"case must be a boomdeploy.Case, got {case!r}")
-    check_run(dtau=dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
-              spectral_radius=spectral_radius, wall_limit=wall_limit)
-    if not isinstance(full, bool):
-        raise ParameterError(f"full must be True or False, got {full!r}")
-    model = B.build_model(B.spec(case, n_el=n_el, full=full, axial_factor=axial_factor, **builder_options))
-    return simulate(model, case, dtau=dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
-                    spectral_radius=spectral_radius, wall_limit=wall_limit)
-
-
-def check_run(*, dtau, tau_max, post_lock_periods, spectral_radius, wall_limit=_WALL_LIMIT) -> None:
+def check_run(*, dtau, tau_max, post_lock_periods, spectral_radius, wall_limit=WALL_LIMIT) -> None:
     """Validate the run options; the message names the parameter."""
     positive("dtau", dtau)
     if real("tau_max", tau_max) <= dtau:

@@ -13,7 +13,7 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from ..case import Case
+from ..case import Case, rigid_tau_D  # rigid_tau_D: the shared no-lock-up rule uses it too
 
 
 @dataclass(frozen=True)
@@ -110,13 +110,6 @@ def rigid_theta(tau, zeta: float):
     (errata E6); it is exact only for zeta = 0."""
     wd = math.sqrt(1 - zeta**2)
     return (math.pi / 2) * (1 - np.exp(-zeta * tau) * (np.cos(wd * tau) + zeta / wd * np.sin(wd * tau)))
-
-
-def rigid_tau_D(zeta: float) -> float:
-    """First theta = pi/2 of ``rigid_theta``: (pi/2 + arcsin zeta) / sqrt(1 - zeta^2).
-
-    The memo's eq (8), pi / (2 sqrt(1 - zeta^2)), is the root of its approximate theta_r."""
-    return (math.pi / 2 + math.asin(zeta)) / math.sqrt(1 - zeta**2)
 
 
 def printed_rigid_tau_D(zeta: float) -> float:

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..case import Case, ParameterError, positive
-from ..result import Deployment, Failure, Histories, RunFailure, Status, check_lock_rate
+from ..result import (Caveat, Concern, Deployment, Failure, Histories, RunFailure, Status, check_lock_rate,
+                      fragile_passage)
 from ._generated import LEVELS, PRINTED, SYSTEM_ID, SYSTEMS
 from .integrate import (BLOW_UP, LOCKED, NO_LOCKUP, NOT_FINITE, STEP_UNDERFLOW, TOO_MANY_STEPS,
                         deploy_compiled, dense)
@@ -26,19 +27,61 @@ from .integrate import (BLOW_UP, LOCKED, NO_LOCKUP, NOT_FINITE, STEP_UNDERFLOW, 
 @dataclass(frozen=True)
 class Tolerances:
     """Integration settings. ``w_max``: |w/L| beyond this is a blow-up (status failed);
-    ``tau_max``: no lock-up by then is status no-lockup; ``dtau_out``: spacing of the histories;
+    ``tau_max``: no lock-up by then is status no-lockup (None: the case's rule,
+    ``Case.tau_limit(TAU_LIMIT_FLOOR)``); ``dtau_out``: spacing of the histories;
     ``max_steps``: a guard against a run that never ends (status failed)."""
 
     rtol: float = 1e-10
     atol: float = 1e-12
-    tau_max: float = 100.0
+    tau_max: float | None = None
     w_max: float = 1e3
     dtau_out: float = 2e-3
     max_steps: int = 2_000_000
 
     def __post_init__(self):
-        for name in ("rtol", "atol", "tau_max", "w_max", "dtau_out", "max_steps"):
+        for name in ("rtol", "atol", "w_max", "dtau_out", "max_steps"):
             positive(name, getattr(self, name))
+        if self.tau_max is not None:
+            positive("tau_max", self.tau_max)
+
+    def limit(self, case: Case) -> float:
+        return case.tau_limit(TAU_LIMIT_FLOOR) if self.tau_max is None else self.tau_max
+
+
+TAU_LIMIT_FLOOR = 100.0
+"""tau: the reduced levels' no-lock-up limit is at least this (f2 past its threshold locks late,
+memo fig 5b; a reduced solve to tau = 100 costs milliseconds)."""
+
+MOMENTUM_DRIFT = 1e-3
+"""|P_y| / I_theta_v above which a level that keeps no y-momentum gets a warning: its hub is
+drifting (the consistent levels keep |P_y| < 1e-9, tests/test_reduced.py)."""
+_NO_MOMENTUM = ("linear", "rigid-printed")   # free-hub levels whose v row is no momentum balance
+
+
+def y_momentum(case: Case, y) -> float:
+    """Total y-momentum of half hub, boom and tip over (mbar_B L omega_p H_1), levels with U = 0:
+    I_vv v' - I_tv sin(theta) theta' + I_vw (w' sin(theta) + w theta' cos(theta)), from
+    eta = v + s cos(theta) + W sin(theta) (eq A5) integrated over the boom, the tip and the hub
+    (equal to ``derivation.y_momentum("f2")``, tests/test_reduced.py)."""
+    theta, v, w, td, vd, wd = y
+    H1 = case.H1
+    return ((1 + case.m_T + case.m_R) * vd - (0.5 + case.m_T) * math.sin(theta) * td
+            + (0.375 + case.m_T) * (wd * math.sin(theta) + w * td * math.cos(theta))) / H1
+
+
+def _momentum_warning(case: Case, level: str, t: float, y) -> tuple[Caveat, ...]:
+    if case.fixed_hub or level not in _NO_MOMENTUM:
+        return ()
+    I_tv = (0.5 + case.m_T) / case.H1
+    P = y_momentum(case, y)
+    if abs(P) <= MOMENTUM_DRIFT * I_tv:
+        return ()
+    return (Caveat(Concern.CONSERVATION,
+                   f"the {level} equations with a free hub keep no y-momentum: |P_y| = {abs(P):.3g} (over "
+                   f"mbar_B L omega_p H_1) at tau = {t:.4g}, from 0 at rest, and the hub is at v/L = {y[1]:.3g}; "
+                   "its v row is no momentum balance (the linear level drops the centripetal "
+                   "-I_tv theta'^2 cos(theta); eq 7 as printed too, errata E4); the consistent levels "
+                   "(f1..f4, rigid) keep it", tau=t, margin=abs(P)),)
 
 
 def check_level(level: str) -> str:
@@ -75,28 +118,33 @@ def deploy(case: Case, level: str = "f4", tol: Tolerances = Tolerances()) -> Dep
     """Deployment from rest to lock-up for one level of the memo's equations."""
     sid = SYSTEM_ID[(check_level(level), case.fixed_hub)]
     p = np.array([case.k, case.zeta, case.m_T, 0.0 if case.fixed_hub else case.m_R])
+    tau_max = tol.limit(case)
     try:
-        status, ts, ys, Fs, n_rhs = deploy_compiled(sid, p, tol.rtol, tol.atol, tol.tau_max, tol.w_max,
+        status, ts, ys, Fs, n_rhs = deploy_compiled(sid, p, tol.rtol, tol.atol, tau_max, tol.w_max,
                                                     tol.max_steps)
     except ZeroDivisionError:
         return Deployment(case, level, Status.FAILED, "the mass matrix became singular (a zero pivot)",
                           failure=Failure.SINGULAR)
     t, y = float(ts[-1]), ys[-1]
     hist = _histories(ts, ys, Fs, tol.dtau_out)
+    warnings = _momentum_warning(case, level, t, y)
     if status != LOCKED:
-        reason = _REASON[status].format(t=t, w=y[2], td=y[3], **dataclasses.asdict(tol))
+        reason = _REASON[status].format(t=t, w=y[2], td=y[3], **{**dataclasses.asdict(tol), "tau_max": tau_max})
         if status == NO_LOCKUP:
-            return Deployment(case, level, Status.NO_LOCKUP, reason, histories=hist)
+            return Deployment(case, level, Status.NO_LOCKUP, reason, histories=hist, warnings=warnings)
         failure = Failure.SOLVER if status == TOO_MANY_STEPS else Failure.BLOW_UP
-        return Deployment(case, level, Status.FAILED, reason, histories=hist, failure=failure)
+        return Deployment(case, level, Status.FAILED, reason, histories=hist, failure=failure,
+                          warnings=warnings)
     try:
         check_lock_rate(float(y[3]), 1e3 * tol.atol)
     except RunFailure as err:
         return Deployment(case, level, Status.FAILED, err.reason, histories=hist, failure=err.failure)
+    fragile = fragile_passage(hist)
     return Deployment(case, level, Status.LOCKED, "theta reached pi/2", tau_D=t, w_lock=float(y[2]),
                       theta_dot_lock=float(y[3]), v_lock=float(y[1]), histories=hist,
+                      warnings=warnings + ((fragile,) if fragile else ()),
                       info={"state_lock": [float(x) for x in y], "rtol": tol.rtol, "atol": tol.atol,
-                            "n_steps": int(len(ts) - 1), "n_rhs": int(n_rhs)})
+                            "n_steps": int(len(ts) - 1), "n_rhs": int(n_rhs), "tau_max": tau_max})
 
 
 def _histories(ts, ys, Fs, dtau):

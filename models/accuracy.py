@@ -1,0 +1,178 @@
+"""Answers of the full model with error bars: a pair of discretisations, refined to a target.
+
+``deploy(case)`` is the public entry point of the Exudyn model.  Every answer comes from two runs:
+the reported one at (n_el, dtau) and a companion at (n_el / 2, 2 dtau).  Mesh and step are
+halved together, so the difference D_q = |q(n_el, dtau) - q(n_el/2, 2 dtau)| of each scalar q sees
+both sources of error.  If the error of a run behaves as C h^p with an order p >= 1, the
+reported run's error is D_q / (2^p - 1) <= D_q, so D_q is its error bar (``Errors``).  The answer
+is not extrapolated: the observed orders differ between quantities and cases (docs/models.md),
+and an extrapolated answer would lose that bound.
+
+Without a fixed discretisation the pair starts from ``start(case)`` and is refined, each level
+halving both, until the bars of tau_D and w_lock are within the target (``Accuracy``) or a
+limit (finest mesh, wall time, the solver's resolution) stops it; a warning then says so.  An
+undamped first passage (zeta = 0) may never settle: the bars show it, and a fragile passage
+carries its own warning (``boomdeploy.result.fragile_passage``).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, replace
+
+from boomdeploy.case import Case, ParameterError, positive
+from boomdeploy.result import QUANTITIES, Caveat, Concern, Deployment, Errors
+
+from . import build as B
+from . import run as R
+
+TAU_LIMIT_FLOOR = 10.0
+"""tau: the full model's no-lock-up limit is at least this (Case.tau_limit); it locks by
+tau ~ 2 below the threshold and earlier above it (docs/reproduce.md)."""
+
+RESOLUTION = 1e4
+"""The driving torque k pi/2 must be this many times the round-off floor of the elastic forces
+(run.residual_floor): Newton's absolute tolerance sits 10x above that floor, so the root's
+acceleration is resolved to ~1e-3 relative.  Measured: below a ratio of ~2e2 tau_D departs from
+the rigid limit by ~1e-3 (k = 1e-8, n_el = 32)."""
+
+
+@dataclass(frozen=True)
+class Accuracy:
+    """Target of the error bars of tau_D and w_lock (absolute: tau, and over L) and the limits of
+    the refinement: finest mesh ``max_n_el`` and ``wall`` seconds for all runs of one answer."""
+
+    tau_D: float = 1e-3
+    w_lock: float = 2e-3
+    max_n_el: int = 128
+    wall: float = 300.0
+
+    def __post_init__(self):
+        for name in ("tau_D", "w_lock", "wall"):
+            positive(f"tol.{name}", getattr(self, name))
+        if isinstance(self.max_n_el, bool) or not isinstance(self.max_n_el, int) or self.max_n_el < 2:
+            raise ParameterError(f"tol.max_n_el must be an integer >= 2, got {self.max_n_el!r}")
+
+    def met(self, e: Errors) -> bool:
+        return e.tau_D <= self.tau_D and e.w_lock <= self.w_lock
+
+
+@dataclass(frozen=True)
+class Discretisation:
+    n_el: int
+    dtau: float
+
+    def coarser(self) -> "Discretisation":
+        return Discretisation(max(1, self.n_el // 2), 2.0 * self.dtau)
+
+    def finer(self) -> "Discretisation":
+        return Discretisation(2 * self.n_el, 0.5 * self.dtau)
+
+    def __str__(self) -> str:
+        return f"n_el = {self.n_el}, dtau = {self.dtau:g}"
+
+
+def start(case: Case) -> Discretisation:
+    """The first reported discretisation of the refinement.  Measured (docs/models.md): below
+    k = 10, (32, 5e-4) is within 5e-4 of (128, 1.25e-4) in tau_D and w_lock for damped cases;
+    at k = 100, n_el = 16 is 0.07 off in tau_D, n_el = 32 within 5e-4."""
+    return Discretisation(32, 5e-4) if case.k <= 10 else Discretisation(64, 2.5e-4)
+
+
+def errors(fine: Deployment, coarse: Deployment, d: Discretisation) -> Errors:
+    """|fine - coarse| of every scalar both runs have (nan where one lacks it)."""
+    def diff(a, b):
+        return abs(a - b) if math.isfinite(a) and math.isfinite(b) else math.nan
+
+    def peak(r):
+        return r.post_lock.M_R_peak if r.post_lock is not None else math.nan
+
+    values = {q: diff(getattr(fine, q), getattr(coarse, q)) for q in QUANTITIES if q != "M_R_peak"}
+    return Errors(**values, M_R_peak=diff(peak(fine), peak(coarse)),
+                  method=f"|({d}) - ({d.coarser()})|: answer at the first, companion at the second")
+
+
+def resolved(case: Case, s: B.Spec) -> bool:
+    """Whether the driving torque stands RESOLUTION times above the elastic forces' round-off."""
+    return case.k * math.pi / 2 >= RESOLUTION * R.residual_floor(s)
+
+
+def deploy(case: Case, *, n_el: int | None = None, dtau: float | None = None, tol: Accuracy = Accuracy(),
+           estimate: bool = True, tau_max: float | None = None, post_lock_periods: float | None = None,
+           full: bool = False, axial_factor: float | None = None, spectral_radius: float = 0.8,
+           wall_limit: float = R.WALL_LIMIT, **builder_options) -> Deployment:
+    """Exudyn deployment of ``case`` on the memo's tau, with error bars (module docstring).
+
+    n_el, dtau: the reported discretisation (cable elements per boom, fixed step in tau); both
+    None: chosen by ``start`` and refined until ``tol`` is met; one given: the other is its
+    ``start(case)``'s and there is no refinement.  estimate: False runs the one
+    discretisation and gives no error bars (cheaper; for convergence studies).  tau_max: no
+    lock-up by then is NO_LOCKUP (None: ``case.tau_limit(TAU_LIMIT_FLOOR)``, which grows with
+    heavy damping).  post_lock_periods: window after lock-up in first-mode periods of the locked
+    boom (None: no post-lock-up run).  full: both booms on one free hub (else the half model).
+    axial_factor: EA L^2/EI (None: ``build.axial_factor_for(k)``).  spectral_radius:
+    generalized-alpha rho_inf.  wall_limit: wall-clock guard in s of each run.  builder_options:
+    other ``build.Spec`` fields (spring_law, latch, hub_radius).
+    """
+    if not isinstance(case, Case):
+        raise ParameterError(f"case must be a boomdeploy.Case, got {case!r}")
+    if not isinstance(tol, Accuracy):
+        raise ParameterError(f"tol must be a boomdeploy.models.Accuracy, got {tol!r}")
+    if not isinstance(estimate, bool):
+        raise ParameterError(f"estimate must be True or False, got {estimate!r}")
+    if not isinstance(full, bool):
+        raise ParameterError(f"full must be True or False, got {full!r}")
+    adaptive = n_el is None and dtau is None
+    first = start(case)
+    first = first if adaptive else Discretisation(first.n_el if n_el is None else n_el,
+                                                  first.dtau if dtau is None else dtau)
+    tau_max = case.tau_limit(TAU_LIMIT_FLOOR) if tau_max is None else tau_max
+    R.check_run(dtau=first.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
+                spectral_radius=spectral_radius, wall_limit=wall_limit)
+    base = B.spec(case, n_el=first.n_el, full=full, axial_factor=axial_factor, **builder_options)
+    if not resolved(case, base):
+        raise ParameterError(
+            f"k = {case.k:g} is below what the full model resolves at n_el = {first.n_el}: the driving "
+            f"torque k pi/2 is within {RESOLUTION:g}x of the round-off of the elastic forces; the boom is "
+            "rigid there to |w/L| ~ k, use the rigid level (--model rigid)")
+    started = time.perf_counter()
+
+    def run(d: Discretisation) -> Deployment:
+        model = B.build_model(replace(base, n_el=d.n_el))
+        return R.simulate(model, case, dtau=d.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
+                          spectral_radius=spectral_radius, wall_limit=wall_limit)
+
+    fine = run(first)
+    if not estimate:
+        return fine
+    d, coarse = first, run(first.coarser())
+    while True:
+        if not (fine.locked and coarse.locked):
+            caveat = Caveat(Concern.ERROR_BAR, f"no error estimate: the companion run ({d.coarser()}) "
+                            f"gave status {coarse.status.value}, the answer's run ({d}) {fine.status.value}")
+            return _answer(fine, None, d, (caveat,), started)
+        e = errors(fine, coarse, d)
+        if not adaptive or tol.met(e):
+            break
+        nxt = d.finer()
+        # the next run costs about 4x the last one (twice the elements, twice the steps)
+        predicted = time.perf_counter() - started + 4.0 * fine.info["wall_time_s"]
+        stop = ("the finest mesh allowed (tol.max_n_el = %d)" % tol.max_n_el if nxt.n_el > tol.max_n_el else
+                "the wall-time budget (tol.wall = %g s)" % tol.wall if predicted > tol.wall else
+                "the solver's resolution of k" if not resolved(case, replace(base, n_el=nxt.n_el)) else None)
+        if stop:
+            break
+        d, coarse, fine = nxt, fine, run(nxt)
+    caveats = ()
+    if not tol.met(e):
+        caveats = (Caveat(Concern.ERROR_BAR,
+                          f"error bars above the target: tau_D +- {e.tau_D:.2g} (target {tol.tau_D:g}), w_lock +- "
+                          f"{e.w_lock:.2g} (target {tol.w_lock:g}) at {d}"
+                          + (f"; refinement stopped by {stop}" if adaptive else "")),)
+    return _answer(fine, e, d, caveats, started)
+
+
+def _answer(fine: Deployment, e: Errors | None, d: Discretisation, caveats, started) -> Deployment:
+    info = {**fine.info, "companion": {"n_el": d.coarser().n_el, "dtau": d.coarser().dtau},
+            "wall_time_total_s": time.perf_counter() - started}
+    return replace(fine, errors=e, warnings=fine.warnings + tuple(caveats), info=info)
