@@ -1,75 +1,81 @@
-"""Discretisation study of the Exudyn model: tau_D and w_lock against n_el and dtau.
+"""Convergence of the Exudyn model and the honesty of its error bars, on cases outside the
+reference table.
 
-    python bench/convergence_models.py          # k = 0.01 .. 100, zeta = 0 and 0.02 (~5 min)
-    python bench/convergence_models.py --quick  # n_el <= 32, dtau >= 5e-4
+    python bench/convergence_models.py [--workers N] [--quick]     # ~10 min on 2 cores (quick: ~2)
 
-m_T = 1, m_R = inf, deployment only.  For every (k, zeta) it prints tau_D and w_lock on the
-grid n_el x dtau, the spread (max - min) over the grid, and the difference of the recommended
-default (n_el = 16, dtau = 1e-3) from the finest run (n_el = 64, dtau = 2.5e-4).
+For every case it runs the ladder of discretisations L0 = start(case).coarser(), L1 = start(case)
+(the default answer), L2, L3 (each halving n_el and dtau) without error estimates, on a pool.
+It prints, per case and quantity: the default answer's error against L3 (the finest), its error
+bar (3 |L1 - L0|, models/accuracy.py), whether the bar covers the error, and the observed orders
+p01 = log2(|L1 - L0| / |L2 - L1|) and p12 = log2(|L2 - L1| / |L3 - L2|).  A summary counts the
+cases where the bar covers the error, damped and undamped apart.
 """
 import argparse
+import math
 import time
 import warnings
 
 from boomdeploy import Case
-from boomdeploy.models import deploy
+from boomdeploy.compare import sweep
+from boomdeploy.compare.engines import ExudynEngine
+from boomdeploy.models.accuracy import SAFETY, start
 
 warnings.simplefilter("ignore", DeprecationWarning)
+INF = math.inf
+QUANTITIES = ("tau_D", "w_lock", "theta_dot_lock")
+FULL = [Case(k=k, m_T=m_T, m_R=m_R, zeta=zeta)
+        for k in (0.01, 0.07, 0.5, 2.0, 7.0, 50.0, 100.0)
+        for m_T, m_R in ((1.0, INF), (0.25, INF), (5.0, INF), (1.0, 0.5), (3.0, 2.0))
+        for zeta in (0.05,)] + [Case(k=k, zeta=0.0, m_T=m_T, m_R=m_R) for k in (0.2, 2.0, 20.0)
+                                for m_T, m_R in ((1.0, INF), (1.0, 0.5))]
+QUICK = [Case(k=k, zeta=z) for k in (0.07, 2.0) for z in (0.05, 0.0)]
 
-KS = (0.01, 0.1, 1.0, 10.0, 100.0)
-ZETAS = (0.0, 0.02)
-DEFAULT = (16, 1e-3)
+
+def ladder(case):
+    L1 = start(case)
+    return [L1.coarser(), L1, L1.finer(), L1.finer().finer()]
 
 
-def study(n_els, dtaus):
-    t_all = time.perf_counter()
-    summary = []
-    for k in KS:
-        for zeta in ZETAS:
-            runs = {}
-            print(f"\nk = {k:g}, zeta = {zeta:g}: tau_D / w_lock (status, reduced steps, wall s)")
-            print("  n_el \\ dtau " + "".join(f"{dt:>28g}" for dt in dtaus))
-            for n in n_els:
-                cells = []
-                for dt in dtaus:
-                    t0 = time.perf_counter()
-                    d = deploy(Case(k=k, zeta=zeta), n_el=n, dtau=dt)
-                    wall = time.perf_counter() - t0
-                    runs[n, dt] = d
-                    mark = "" if d.locked and d.info.get("reduced_steps", 0) == 0 else \
-                        f"[{d.status.value} r{d.info.get('reduced_steps', '-')}]"
-                    cells.append(f"{d.tau_D:9.6f} {d.w_lock:+9.6f} {wall:4.1f}s{mark}")
-                print(f"  {n:10d} " + "".join(f"{c:>28s}" for c in cells), flush=True)
-            ok = [d for d in runs.values() if d.locked]
-            tau = [d.tau_D for d in ok]
-            w = [d.w_lock for d in ok]
-            fine = runs.get((max(n_els), min(dtaus)))
-            dflt = runs.get(DEFAULT)
-            row = dict(k=k, zeta=zeta, failed=len(runs) - len(ok),
-                       reduced=sum(d.info.get("reduced_steps", 0) > 0 for d in runs.values()),
-                       tau_spread=max(tau) - min(tau), w_spread=max(w) - min(w))
-            if fine is not None and dflt is not None and fine.locked and dflt.locked:
-                row.update(tau_fine=fine.tau_D, w_fine=fine.w_lock,
-                           tau_err=dflt.tau_D - fine.tau_D, w_err=dflt.w_lock - fine.w_lock)
-            summary.append(row)
-    print("\nSummary: spread over the grid; default (16, 1e-3) minus finest "
-          f"({max(n_els)}, {min(dtaus):g})")
-    print("| k | zeta | tau_D finest | w_lock finest | tau_D spread | w_lock spread | "
-          "tau_D default - finest | w_lock default - finest | failed | runs with halving |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for r in summary:
-        print(f"| {r['k']:g} | {r['zeta']:g} | {r.get('tau_fine', float('nan')):.6f} | "
-              f"{r.get('w_fine', float('nan')):+.6f} | {r['tau_spread']:.1e} | {r['w_spread']:.1e} | "
-              f"{r.get('tau_err', float('nan')):+.1e} | {r.get('w_err', float('nan')):+.1e} | "
-              f"{r['failed']} | {r['reduced']} |")
-    print(f"\ntotal wall time {time.perf_counter() - t_all:.0f} s")
+def order(a, b, c):
+    return math.log2(abs(b - a) / abs(c - b)) if None not in (a, b, c) and a != b and b != c else math.nan
+
+
+def main(cases, workers):
+    t0 = time.perf_counter()
+    groups = {}                                   # cases sharing a ladder: one sweep, all on the pool
+    for c in cases:
+        groups.setdefault(tuple(ladder(c)), []).append(c)
+    rows = {}
+    for rungs, group in groups.items():
+        engs = [ExudynEngine(d.n_el, d.dtau, estimate=False) for d in rungs]
+        res = sweep(engs, group, workers=workers, progress=True, cache_dir=".boomdeploy-cache")
+        for i, c in enumerate(group):                 # rows are case-major, engines inner
+            rows[c] = res.rows[i * len(engs):(i + 1) * len(engs)]
+    covered = {True: [0, 0], False: [0, 0]}   # damped: [covered, total]
+    print("| case | q | L1 (default) | L3 (finest) | error | bar | covered | p01 | p12 |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for case, r in rows.items():
+        if not all(x["status"] == "locked" for x in r):
+            print(f"| {case} | - | statuses {[x['status'] for x in r]} |")
+            continue
+        for q in QUANTITIES:
+            v = [x[q] for x in r]
+            err, bar = abs(v[1] - v[3]), SAFETY * abs(v[1] - v[0])
+            ok = err <= bar
+            if q != "theta_dot_lock":
+                covered[case.zeta > 0][0] += ok
+                covered[case.zeta > 0][1] += 1
+            print(f"| k={case.k:g} m_T={case.m_T:g} m_R={case.m_R:g} zeta={case.zeta:g} | {q} | {v[1]:.6g} | "
+                  f"{v[3]:.6g} | {err:.2g} | {bar:.2g} | {'yes' if ok else 'NO'} | {order(*v[:3]):.2f} | "
+                  f"{order(*v[1:]):.2f} |")
+    for damped, (ok, n) in covered.items():
+        print(f"{'damped' if damped else 'undamped'}: the bar covers the error of tau_D and w_lock in {ok} of {n}")
+    print(f"total wall time {time.perf_counter() - t0:.0f} s")
 
 
 if __name__ == "__main__":
     p = argparse.ArgumentParser()
     p.add_argument("--quick", action="store_true")
+    p.add_argument("--workers", type=int)
     a = p.parse_args()
-    if a.quick:
-        study((8, 16, 32), (2e-3, 1e-3, 5e-4))
-    else:
-        study((8, 16, 32, 64), (2e-3, 1e-3, 5e-4, 2.5e-4))
+    main(QUICK if a.quick else FULL, a.workers)

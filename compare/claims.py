@@ -29,10 +29,25 @@ def _fmt(x) -> str:
     return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.4g}"
 
 
-def _row(cid, claim, memo, ours: dict, verdict, rule):
+def _row(cid, claim, memo, ours: dict, verdict, rule, warnings: str = ""):
     return {"id": cid, "claim": claim, "memo": memo,
             "ours": "; ".join(f"{k}: {_fmt(v) if not isinstance(v, str) else v}" for k, v in ours.items()),
-            "verdict": verdict, "rule": rule}
+            "verdict": verdict, "rule": rule, "warnings": warnings}
+
+
+def _fragile(points: dict, models, where=lambda k: True) -> str:
+    """The fragile first passages among the points a claim reads (docs/models.md: tau_D there may
+    jump under a small change), as a sentence for the claim's warnings column."""
+    parts = [f"{m} at k = " + ", ".join(f"{k:.3g}" for k in sorted(ks))
+             for m in models if (ks := [k for k in points.get(m, []) if where(k)])]
+    return "fragile first passage read: " + "; ".join(parts) if parts else ""
+
+
+def _level_fragile(*pairs) -> str:
+    """The same for single reduced solves (level, k)."""
+    return _fragile({lev: [k] for lev, k in pairs if any(w.kind.value == "fragile-first-passage"
+                                                         for w in _level(lev, k).warnings)},
+                    [lev for lev, _ in pairs])
 
 
 @lru_cache(maxsize=None)
@@ -46,8 +61,11 @@ def _level_at(level: str, k: float, field: str) -> float:
     return getattr(r, field) if r.locked else math.nan
 
 
-def claims(run, d56, d7, d8, d9, maps) -> list[dict]:
-    """Every quantitative or qualitative claim of the memo's text, each with our values and a verdict."""
+def claims(run, d56, d7, d8, d9, maps, fragile: dict | None = None) -> list[dict]:
+    """Every quantitative or qualitative claim of the memo's text, each with our values, a verdict,
+    and a warning where it reads a fragile first passage (``fragile``: {model: [k]} of the figs 5-6
+    grid, from reproduce.fragile_points)."""
+    fragile = fragile or {}
     td, wl, band_t, band_w = d56
     ks = np.array(run.plan.k_grid)
     big = run.plan.large_k
@@ -64,12 +82,14 @@ def claims(run, d56, d7, d8, d9, maps) -> list[dict]:
                      "every model (partly: for some); k* by deployment time (tau_D < tau_Dr/2) shown beside"))
     lin_td, lin_w = _level_at("linear", big, "tau_D"), abs(_level_at("linear", big, "w_lock"))
     rows.append(_row("C2", "Linear: tau_D decreases to about 0.2 as k grows (and not to zero)", "about 0.2",
-                     {f"linear, k = {big:g}": lin_td}, _agree(abs(lin_td - 0.2) < 0.05), "|value - 0.2| < 0.05"))
+                     {f"linear, k = {big:g}": lin_td}, _agree(abs(lin_td - 0.2) < 0.05), "|value - 0.2| < 0.05",
+                     _level_fragile(("linear", big))))
     rows.append(_row("C3", "Linear: the tip deflection at lock-up limits to about 1.6 L", "about 1.6",
                      {f"linear, k = {big:g}": lin_w}, _agree(abs(lin_w - 1.6) < 0.05), "|value - 1.6| < 0.05"))
     f4_w = abs(_level_at("f4", big, "w_lock"))
     rows.append(_row("C4", "f4: the tip deflection approaches about 1.25 L as k becomes large", "about 1.25",
-                     {f"f4, k = {big:g}": f4_w}, _agree(abs(f4_w - 1.25) < 0.05), "|value - 1.25| < 0.05"))
+                     {f"f4, k = {big:g}": f4_w}, _agree(abs(f4_w - 1.25) < 0.05), "|value - 1.25| < 0.05",
+                     _level_fragile(("f4", big))))
     f3_w = abs(_level_at("f3", big, "w_lock"))
     f3_100 = abs(_level_at("f3", 100.0, "w_lock"))
     rows.append(_row("C5", "f3: the tip deflection limits to about 1.2 L as k becomes very large", "about 1.2",
@@ -81,7 +101,8 @@ def claims(run, d56, d7, d8, d9, maps) -> list[dict]:
                                            f"Exudyn tau_D, k = {ks[-1]:g}": ex_t,
                                            "spread of |w/L|": f"{_fmt(band_w[1][-1])}..{_fmt(band_w[2][-1])}"},
                      _agree(abs(ex_w - 1) < 0.1 and ex_t < 0.25, abs(ex_w - 1) < 0.2),
-                     "|w/L - 1| < 0.1 and tau_D < 0.25 at the largest k computed"))
+                     "|w/L - 1| < 0.1 and tau_D < 0.25 at the largest k computed",
+                     _fragile(fragile, ["exudyn"], lambda k: k == ks[-1])))
     f1_fail = [k for k, t in zip(ks, td["f1"]) if not math.isfinite(t) or t < math.pi / 4]
     f1_first = min(f1_fail) if f1_fail else math.nan
     f1_w = np.abs(wl["f1"])
@@ -97,7 +118,7 @@ def claims(run, d56, d7, d8, d9, maps) -> list[dict]:
                      "value", "peak, then a level above pi/2", {"f2 peak tau_D (k > 1)": f2_peak,
                                                                  f"f2 tau_D at k = {ks[-1]:g}": td["f2"][-1]},
                      _agree(f2_peak > 2 * math.pi / 2 and math.pi / 2 < td["f2"][-1] < f2_peak),
-                     "peak > 2 tau_Dr and tau_Dr < last value < peak"))
+                     "peak > 2 tau_Dr and tau_Dr < last value < peak", _fragile(fragile, ["f2"], lambda k: k > 1)))
     f2_big = abs(_level_at("f2", big, "w_lock"))
     rows.append(_row("C9", "f2: the tip deflection grows without bounds beyond k = 1", "unbounded",
                      {"f2 |w/L| at k = 10": abs(_level_at("f2", 10.0, "w_lock")),
@@ -108,7 +129,8 @@ def claims(run, d56, d7, d8, d9, maps) -> list[dict]:
     rows.append(_row("C10", "f3: for k above 1, tau_D increases somewhat above the rigid value", "above pi/2",
                      {"f3 min tau_D (1 < k <= 100)": float(np.nanmin(f3_over)),
                       "max": float(np.nanmax(f3_over))}, _agree(bool(np.all(f3_over > math.pi / 2))),
-                     "every f3 tau_D on the grid for 1 < k <= 100 above pi/2"))
+                     "every f3 tau_D on the grid for 1 < k <= 100 above pi/2",
+                     _fragile(fragile, ["f3"], lambda k: 1 < k <= 100)))
     below = ks <= 0.5
     dev = {m: float(np.nanmax(np.abs(td[m][below] - math.pi / 2)) / (math.pi / 2)) for m in ("linear", "f4")}
     dev["exudyn"] = float(np.nanmax(np.abs(band_t[3][below] - math.pi / 2)) / (math.pi / 2))
@@ -116,7 +138,8 @@ def claims(run, d56, d7, d8, d9, maps) -> list[dict]:
                      "whatever the nonlinear terms", "close to pi/2",
                      {f"max rel. deviation, k <= 0.5, {m}": v for m, v in dev.items()},
                      _agree(all(v < 0.05 for v in dev.values()), all(v < 0.1 for v in dev.values())),
-                     "max |tau_D - pi/2| / (pi/2) < 5 % over k <= 0.5 for linear, f4, Exudyn"))
+                     "max |tau_D - pi/2| / (pi/2) < 5 % over k <= 0.5 for linear, f4, Exudyn",
+                     _fragile(fragile, ["linear", "f4", "exudyn"], lambda k: k <= 0.5)))
     ex_mid = band_t[3]
     lin_err = float(np.nanmax(np.abs(td["linear"][below] - ex_mid[below])))
     f4_err = float(np.nanmax(np.abs(td["f4"][below] - ex_mid[below])))
@@ -127,7 +150,7 @@ def claims(run, d56, d7, d8, d9, maps) -> list[dict]:
                       "max over all k, f4": float(np.nanmax(np.abs(td["f4"] - ex_mid)))},
                      _agree(max(lin_err, f4_err) < 0.05, max(lin_err, f4_err) < 0.1),
                      "max |difference| below the threshold (k <= 0.5) < 0.05 (partly < 0.1); the "
-                     "differences above it are shown too"))
+                     "differences above it are shown too", _fragile(fragile, ["linear", "f4", "exudyn"])))
     ex_w_all = np.abs(band_w[3])
     f4w_big, linw_big = abs(abs(wl["f4"][-1]) - ex_w_all[-1]), abs(abs(wl["linear"][-1]) - ex_w_all[-1])
     rows.append(_row("C13", "Above the threshold f4's tip deflection is much closer to the exact one than the "
@@ -137,7 +160,7 @@ def claims(run, d56, d7, d8, d9, maps) -> list[dict]:
                       "max over the grid, linear": float(np.nanmax(np.abs(np.abs(wl["linear"]) - ex_w_all)))},
                      _agree(f4w_big < 0.5 * linw_big, f4w_big < linw_big),
                      "at the largest k: f4's error < half the linear one (partly: smaller); the maxima over "
-                     "the grid sit where the models' thresholds differ"))
+                     "the grid sit where the models' thresholds differ", _fragile(fragile, ["linear", "f4", "exudyn"])))
     # damping, fig 8
     def rms_w(r):
         h = r.histories

@@ -60,10 +60,15 @@ def fig4(tau, thetas: dict, tau_D: dict):
         return fig
 
 
-def curves_vs_k(title, ylabel, k, curves: dict, band=None, logy=False, hline=None, ylim=None):
-    """One quantity against k for several models; band = (k, lo, hi, mid) for the Exudyn spread."""
+def curves_vs_k(title, ylabel, k, curves: dict, band=None, logy=False, hline=None, ylim=None, points=None):
+    """One quantity against k for several models; band = (k, lo, hi, mid) for the Exudyn spread;
+    points = (k, y, yerr) for the reference table's answers with their error bars."""
     with plt.rc_context(STYLE):
         fig, ax = _fig(title)
+        if points is not None:
+            kp, yp, ep = points
+            ax.errorbar(kp, yp, yerr=ep, fmt="o", ms=3.5, mfc="white", color="k", capsize=2.5, zorder=5,
+                        label="reference table (converged Exudyn, error bars)")
         if band is not None:
             kb, lo, hi, mid = band
             ax.fill_between(kb, lo, hi, color="0.75", alpha=0.7, lw=0,

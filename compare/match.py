@@ -47,7 +47,8 @@ def _diff(x: float, y: float) -> float:
 
 def pair_errors(a: Deployment, b: Deployment, n_points: int = 2001) -> dict:
     """Error metrics of ``a`` against ``b``: max abs and RMS of theta, v/L, w/L over the matched
-    window, and the differences in tau_D, w_lock and the peak root moment (nan where absent)."""
+    window, the differences in tau_D, w_lock and the peak root moment (nan where absent), the sum
+    of both engines' error bars of each (``bars_<q>``), and both engines' warnings."""
     row = {"model": a.model, "against": b.model, "status": a.status.value, "against_status": b.status.value}
     if a.histories is not None and b.histories is not None:
         m = matched(a, b, n_points)
@@ -61,4 +62,14 @@ def pair_errors(a: Deployment, b: Deployment, n_points: int = 2001) -> dict:
     pa = a.post_lock.M_R_peak if a.post_lock else math.nan
     pb = b.post_lock.M_R_peak if b.post_lock else math.nan
     row["d_M_R_peak"] = _diff(pa, pb)
+    # the two engines' error bars added: a difference within them is no disagreement
+    for q in ("tau_D", "w_lock", "M_R_peak"):
+        row[f"bars_{q}"] = _bar(a, q) + _bar(b, q)
+    row["warnings"] = "; ".join(f"{r.model}: {w.kind.value}" for r in (a, b) for w in r.warnings)
     return row
+
+
+def _bar(r: Deployment, q: str) -> float:
+    """An engine's error bar of q (0 where it states none: its answer taken as exact)."""
+    e = getattr(r.errors, q) if r.errors is not None else math.nan
+    return float(e) if math.isfinite(e) else 0.0

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..case import Case
 from ..provenance import stamp
-from ..result import Failure
+from ..result import Concern, Failure
 from ..reduced import closed_form as cf
 from .engines import ExudynEngine, ReducedEngine
 from .files import atomic_write, write_table
@@ -142,6 +142,17 @@ def deployment_data(run: Run):
     red = run.sweep([ReducedEngine(l) for l in LEVELS5], cases)
     exu = run.sweep([ExudynEngine(n, dt, estimate=False) for n, dt in run.plan.exudyn], cases)
     return red, exu
+
+
+def fragile_points(red, exu, finest) -> dict[str, list[float]]:
+    """{model: the k of the figs 5-6 grid whose first passage is fragile}, the reduced levels and
+    Exudyn's finest discretisation (the claims read those)."""
+    key = ExudynEngine(*finest, estimate=False).key
+    out: dict[str, list[float]] = {}
+    for r in [*red, *(r for r in exu if r["engine_key"] == key)]:
+        if Concern.FRAGILE_PASSAGE.value in r.get("warning_kinds", "").split(";"):
+            out.setdefault(r["model"], []).append(r["k"])
+    return out
 
 
 def _band(rows, keys, ks, name):
@@ -335,7 +346,7 @@ def reproduce(out: str | Path, plan: Plan = FULL, *, workers: int | None = None,
     d8 = do_fig8(run)
     d9 = do_fig9(run)
     maps = do_threshold_map(run)
-    rows = claims(run, d56, d7, d8, d9, maps)
+    rows = claims(run, d56, d7, d8, d9, maps, fragile_points(red, exu, run.plan.exudyn[-1]))
     run.table(rows, "claims", "The memo's claims checked", {})
     run.table(errata_consequences(), "errata_consequences", "Errata: numerical consequences (docs/errata.md)", {})
     one_mode_vs_full(run)
@@ -351,7 +362,8 @@ def _index(run: Run, claim_rows, elapsed) -> str:
              f"scipy {stamp()['scipy']}) in {elapsed:.0f} s; plan: "
              f"{'quick' if run.plan == QUICK else 'full' if run.plan == FULL else 'custom'}.", "",
              "## Claims", "", "| claim | verdict |", "|---|---|"]
-    lines += [f"| {r['claim']} | {r['verdict']} |" for r in claim_rows]
+    lines += [f"| {r['claim']} | {r['verdict']}" + (f" (warning: {r['warnings']})" if r["warnings"] else "") + " |"
+              for r in claim_rows]
     lines += ["", "Details: [claims.md](claims.md), [claims.csv](claims.csv).", "", "## Figures and tables", ""]
     for kind, name, caption in run.files:
         if kind == "figure":

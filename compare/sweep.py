@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..case import Case, ParameterError
-from ..result import Failure
+from ..result import QUANTITIES, Failure
 from .engines import Engine, safe_run
 from .files import atomic_write
 
@@ -33,10 +33,14 @@ class Point:
 
 
 def row(point: Point) -> dict:
-    """The flat record of one point: case, engine, result scalars and provenance."""
+    """The flat record of one point: case, engine, result scalars with their error bars
+    (``<q>_err``, None where not estimated), the warnings' kinds, and the full summary."""
     s = safe_run(point.engine, point.case).summary()
+    errors = s["errors"] or {}
+    flat = {f"{q}_err": errors.get(q) for q in QUANTITIES}
+    kinds = ";".join(sorted({w["kind"] for w in s["warnings"]}))
     return {**point.case.as_dict(), "model": point.engine.name, "engine_key": point.engine.key,
-            **{k: v for k, v in s.items() if k not in ("case", "model")}}
+            **{k: v for k, v in s.items() if k not in ("case", "model")}, **flat, "warning_kinds": kinds}
 
 
 def _run_chunk(items: list[tuple[str, Point]]) -> list[tuple[str, dict]]:

@@ -3,10 +3,14 @@
 ``deploy(case)`` is the public entry point of the Exudyn model.  Every answer comes from two runs:
 the reported one at (n_el, dtau) and a companion at (n_el / 2, 2 dtau).  Mesh and step are
 halved together, so the difference D_q = |q(n_el, dtau) - q(n_el/2, 2 dtau)| of each scalar q sees
-both sources of error.  If the error of a run behaves as C h^p with an order p >= 1, the
-reported run's error is D_q / (2^p - 1) <= D_q, so D_q is its error bar (``Errors``).  The answer
-is not extrapolated: the observed orders differ between quantities and cases (docs/models.md),
-and an extrapolated answer would lose that bound.
+both sources of error.  If the error of a run behaves as C h^p, the reported run's error is
+D_q / (2^p - 1).  The error bar is Roache's grid convergence index for two grids,
+GCI = F_s D_q / (2^p - 1) with the safety factor F_s = 3 and p = 1, i.e. 3 D_q: p = 1 is the
+lowest order observed (w_lock converges at p ~ 0.9-1.5 in dtau, because deployment starts with
+the flexible modes' accelerations at zero; tau_D at p ~ 2-3; docs/models.md), and the factor
+covers orders somewhat below it and a pair not yet in the asymptotic range.  The answer is not
+extrapolated: the observed orders differ between quantities and cases, and an extrapolated
+answer would lose that bound.
 
 Without a fixed discretisation the pair starts from ``start(case)`` and is refined, each level
 halving both, until the bars of tau_D and w_lock are within the target (``Accuracy``) or a
@@ -79,17 +83,23 @@ def start(case: Case) -> Discretisation:
     return Discretisation(32, 5e-4) if case.k <= 10 else Discretisation(64, 2.5e-4)
 
 
+SAFETY = 3.0
+"""F_s of the grid convergence index for two grids (P. J. Roache, Verification and Validation in
+Computational Science and Engineering, Hermosa, 1998, ch. 5): the error bar is SAFETY |D_q| with
+the refinement ratio 2 and the order 1 (module docstring)."""
+
+
 def errors(fine: Deployment, coarse: Deployment, d: Discretisation) -> Errors:
-    """|fine - coarse| of every scalar both runs have (nan where one lacks it)."""
+    """The error bars SAFETY |fine - coarse| of every scalar both runs have (nan where one lacks it)."""
     def diff(a, b):
-        return abs(a - b) if math.isfinite(a) and math.isfinite(b) else math.nan
+        return SAFETY * abs(a - b) if math.isfinite(a) and math.isfinite(b) else math.nan
 
     def peak(r):
         return r.post_lock.M_R_peak if r.post_lock is not None else math.nan
 
     values = {q: diff(getattr(fine, q), getattr(coarse, q)) for q in QUANTITIES if q != "M_R_peak"}
     return Errors(**values, M_R_peak=diff(peak(fine), peak(coarse)),
-                  method=f"|({d}) - ({d.coarser()})|: answer at the first, companion at the second")
+                  method=f"{SAFETY:g} |({d}) - ({d.coarser()})|: answer at the first, companion at the second")
 
 
 def resolved(case: Case, s: B.Spec) -> bool:

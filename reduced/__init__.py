@@ -8,7 +8,7 @@ from __future__ import annotations
 import dataclasses
 
 from ..case import Case
-from ..result import Deployment
+from ..result import Deployment, Errors
 from ..result import check_periods
 from .postlock import DEFAULT_N_MODES, LockState, post_lock
 from .solve import LEVELS, PRINTED, Tolerances, check_level
@@ -28,7 +28,7 @@ def lock_state(result: Deployment) -> LockState:
 
 
 def deploy(case: Case, level: str = "f4", *, post_lock_periods: float | None = None,
-           n_modes: int = DEFAULT_N_MODES, tol: Tolerances = Tolerances()) -> Deployment:
+           n_modes: int | None = DEFAULT_N_MODES, tol: Tolerances = Tolerances()) -> Deployment:
     """Deploy ``case`` on one reduced level; with ``post_lock_periods`` also the root moment after
     lock-up over that many periods of the locked boom's first mode (eq 14).  ``level="rigid"``
     with post-lock is the memo's "rigid deployment, then flexible" variant (fig 9, dashed)."""
@@ -38,4 +38,8 @@ def deploy(case: Case, level: str = "f4", *, post_lock_periods: float | None = N
     if post_lock_periods is None or not result.locked:
         return result
     pl = post_lock(case, lock_state(result), n_modes=n_modes, periods=post_lock_periods)
-    return dataclasses.replace(result, post_lock=pl)
+    # the deployment's integration error (rtol 1e-10) is far below what is shown; the modal
+    # truncation of the peak is the one estimated error
+    errors = Errors(M_R_peak=pl.info["M_R_peak_error"],
+                    method=f"M_R_peak: modal truncation at N = {pl.info['n_modes']} (reduced/postlock.py)")
+    return dataclasses.replace(result, post_lock=pl, errors=errors)

@@ -60,11 +60,16 @@ from boomdeploy.result import PostLock, check_periods
 
 __all__ = ["LockState", "Modes", "modes", "post_lock", "DEFAULT_N_MODES"]
 
-# Default number of flexible modes.  The peak root moment converges from below like C/N (the
-# root-slope mismatch of the -s theta_dot initial velocity, see the module docstring); measured
-# for m_T = 1, m_R = inf and 1, k = 0.1 and 1, rigid and flexible lock states: the error at N = 60
-# is 0.12 % to 0.25 % (0.13 to 0.15 / N), see docs/errata.md and the tests.
-DEFAULT_N_MODES = 60
+# Modes of the peak root moment.  The peak converges from below like C/N (the root-slope mismatch
+# of the -s theta_dot initial velocity, see the module docstring; a free hub adds beating): the
+# plain sum is 0.5 % low at N = 60 for m_T = 2,
+# k = 0.2.  So without a given N the modes are chosen to a tolerance: N = 60, 120, 240 until the
+# estimated error of the peak (see _estimate) is within MODAL_TOL of it (measured over m_T 0.25-5,
+# m_R 0.5-inf in bench/convergence_postlock.py and docs/errata.md, E7).
+MODAL_TOL = 1e-3
+N_MODES_START = 60
+N_MODES_MAX = 240
+DEFAULT_N_MODES = None   # choose N to MODAL_TOL
 
 _GL_POINTS = 16      # Gauss-Legendre points per panel
 _PANEL_PHASE = 2.0   # panel width times beta_max: phi_n and exp(-beta s) resolved to round-off
@@ -400,20 +405,49 @@ def _peak(g, h, om, window: float, n_low: int = 12):
     return best, t_best, n_eval
 
 
-def post_lock(case: Case, state: LockState, *, n_modes: int = DEFAULT_N_MODES,
-              periods: float = 2.0, n_points: int = 2001) -> PostLock:
+@dataclass(frozen=True)
+class PeakEstimate:
+    value: float          # the estimate of the converged peak
+    error: float          # its estimated error
+    extrapolated: bool    # Richardson value (else the plain sum)
+    plain: float          # the plain peak of the n-mode sum
+    t: float              # where the plain sum peaks, after tau_D
+    grid_points: int      # of the plain sum's peak search
+
+
+def _estimate(g, h, om, window: float, n: int) -> PeakEstimate:
+    """The peak from the plain sums p of n/8, n/4, n/2 and n modes.
+
+    Where all three successive differences have one sign and halve per doubling (ratios in
+    [1.8, 2.2]: the C/N tail established over three doublings; two are not enough, measured:
+    m_T = 0.25, m_R = 0.5 halves once near N = 60, then converges faster), the estimate is the
+    Richardson value 2 p(n) - p(n/2) and its error the change of that value from n/2 to n
+    (conservative: with a C'/N^2 remainder the change is 3x the error).  Otherwise (a free hub's
+    modes beat, and the sequence is not monotone) the plain p(n), with the larger of its last two
+    changes as its error."""
+    p8, p4, p2 = (_peak(g[:m], h[:m], om[:m], window)[0] for m in (max(1, n // 8), max(1, n // 4), max(1, n // 2)))
+    p1, t1, grid = _peak(g[:n], h[:n], om[:n], window)
+    d = np.diff([p8, p4, p2, p1])
+    if d[0] * d[1] > 0 and d[1] * d[2] > 0 and all(1.8 <= d[i] / d[i + 1] <= 2.2 for i in (0, 1)):
+        est = 2.0 * p1 - p2
+        return PeakEstimate(est, abs(est - (2.0 * p2 - p4)), True, p1, t1, grid)
+    return PeakEstimate(p1, float(max(abs(d[1]), abs(d[2]))), False, p1, t1, grid)
+
+
+def post_lock(case: Case, state: LockState, *, n_modes: int | None = DEFAULT_N_MODES,
+              periods: float = 2.0, n_points: int = 2001, tol: float = MODAL_TOL) -> PostLock:
     """Root bending moment after lock-up by modal superposition (memo eq 14, fig 9).
 
-    n_modes flexible modes (plus the rigid translation for a free hub); the window is
+    n_modes flexible modes (plus the rigid translation for a free hub); None: N = 60, 120, 240
+    until the peak's estimated error is within ``tol`` of it (relative).  The window is
     periods * 2 pi / omega_1 after tau_D, omega_1 the first flexible frequency; M_R is returned on
-    n_points uniform tau values (for plotting: the high modes are not resolved there), while
-    M_R_peak is searched with every mode kept resolved (see _peak), then refined.
+    n_points uniform tau values with the N modes (for plotting: the high modes are not resolved
+    there), while the peak is searched with every mode kept resolved (see _peak), then refined.
 
-    info: n_modes, omega_1, periods, tau_peak, peak_grid_points, and the modal-convergence
-    measure: M_R_peak_half_modes (the same series cut at n_modes // 2),
-    peak_rel_change_half_modes = |peak(N) - peak(N/2)| / peak(N), which for the C/N tail is about
-    the relative error of the returned peak, and M_R_peak_extrapolated = 2 peak(N) - peak(N/2),
-    the 1/N Richardson estimate of the converged peak (an estimate; M_R_peak is the plain sum).
+    M_R_peak is ``_estimate``'s value: the Richardson value where the sums of N/4, N/2, N modes
+    converge like 1/N, else the plain sum.  info: n_modes, omega_1, periods, M_R_peak_error (the
+    estimate's error), extrapolated, M_R_peak_sum (the plain N-mode peak), tau_peak (where the
+    plain sum peaks), peak_grid_points.
     The peak depends on the window.  Rigid-deploy state, m_T = 1, k = 0.1: with a fixed hub the
     largest |M_R| comes after about 1.26 periods of omega_1 (the first-quarter-period maximum is
     5 % lower) and nothing larger follows; with a free hub (m_R = 1) the beating of the modes keeps
@@ -423,20 +457,22 @@ def post_lock(case: Case, state: LockState, *, n_modes: int = DEFAULT_N_MODES,
     n_points = int(n_points)
     if n_points < 2:
         raise ParameterError(f"n_points must be >= 2, got {n_points}")
-    resp = response(case, state, n_modes)
-    omega_1 = resp.modes.omega_1
-    window = periods * 2.0 * math.pi / omega_1
+    if n_modes is not None and (isinstance(n_modes, bool) or int(n_modes) != n_modes or n_modes < 1):
+        raise ParameterError(f"n_modes must be a whole number >= 1 or None, got {n_modes!r}")
+    tol = real("tol", tol)
+    if not tol > 0:
+        raise ParameterError(f"tol must be > 0, got {tol}")
+    n = N_MODES_START if n_modes is None else int(n_modes)
+    while True:
+        resp = response(case, state, n)
+        window = periods * 2.0 * math.pi / resp.modes.omega_1
+        g, h, om = _moment_terms(resp)
+        e = _estimate(g, h, om, window, n)
+        if n_modes is not None or e.error <= tol * abs(e.value) or 2 * n > N_MODES_MAX:
+            break
+        n *= 2
     tau = state.tau_D + np.linspace(0.0, window, n_points)
-    M_R = resp.root_moment(tau)
-    g, h, om = _moment_terms(resp)
-    peak, t_peak, n_grid = _peak(g, h, om, window)
-    info = {"n_modes": int(n_modes), "omega_1": omega_1, "periods": periods,
-            "tau_peak": state.tau_D + t_peak, "peak_grid_points": n_grid}
-    if n_modes >= 2:
-        # the modes and their coefficients do not depend on N (orthonormal projection), so the
-        # N/2 truncation is the same series cut short
-        half, _, _ = _peak(g[:n_modes // 2], h[:n_modes // 2], om[:n_modes // 2], window)
-        info["M_R_peak_half_modes"] = half
-        info["peak_rel_change_half_modes"] = abs(peak - half) / peak if peak > 0 else 0.0
-        info["M_R_peak_extrapolated"] = 2.0 * peak - half
-    return PostLock(tau=tau, M_R=M_R, M_R_peak=peak, window=window, info=info)
+    info = {"n_modes": n, "omega_1": resp.modes.omega_1, "periods": periods, "M_R_peak_error": e.error,
+            "extrapolated": e.extrapolated, "M_R_peak_sum": e.plain, "tau_peak": state.tau_D + e.t,
+            "peak_grid_points": e.grid_points}
+    return PostLock(tau=tau, M_R=resp.root_moment(tau), M_R_peak=e.value, window=window, info=info)

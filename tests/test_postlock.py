@@ -10,6 +10,7 @@ from boomdeploy.case import Case, ParameterError
 from boomdeploy.reduced import beam_fe
 from boomdeploy.reduced import closed_form as cf
 from boomdeploy.reduced import postlock as pl
+from boomdeploy.reduced import deploy, lock_state
 
 H1 = lambda case: 1.0 / 3.0 + case.m_T  # noqa: E731
 
@@ -205,20 +206,37 @@ def test_peak_converges_like_one_over_n():
     case = Case(k=0.1, m_T=1.0)
     st = rigid_state(case)
     ns = (10, 20, 40, 80, 160)
-    p = np.array([pl.post_lock(case, st, n_modes=n).M_R_peak for n in ns])
+    p = np.array([pl.post_lock(case, st, n_modes=n).info["M_R_peak_sum"] for n in ns])
     d = np.diff(p)
     assert np.all(d > 0)                       # approached from below, monotonically
     np.testing.assert_allclose(d[1:] / d[:-1], 0.5, atol=0.1)   # halves per doubling: 1/N
-    # Richardson (1/N) limit and the stated accuracy of the default
-    p_inf = 2 * p[-1] - p[-2]
+
+
+@pytest.mark.parametrize("case, state", [
+    (Case(k=0.1, m_T=1.0), "rigid"), (Case(k=0.2, m_T=2.0), "flexible"), (Case(k=0.5, m_T=5.0), "flexible"),
+    (Case(k=0.1, m_T=1.0, m_R=1.0), "flexible"), (Case(k=1.0, m_T=0.25, m_R=0.5), "flexible")])
+def test_default_modes_meet_the_tolerance_against_many_modes(case, state):
+    """Without n_modes the peak is within MODAL_TOL of the converged one (the Richardson value of
+    the 320- and 640-mode sums where the sequence is monotone, else the 640-mode sum), and its
+    stated error bounds the true one."""
+    st = rigid_state(case) if state == "rigid" else flexible_state(case)
     default = pl.post_lock(case, st)
-    assert default.info["n_modes"] == pl.DEFAULT_N_MODES
-    assert abs(default.M_R_peak - p_inf) / p_inf < 3e-3
-    # the info measures: |peak(N) - peak(N/2)| / peak(N) is about the error of peak(N), and the
-    # Richardson estimate is closer to the limit than the plain sum
-    err = abs(default.M_R_peak - p_inf) / p_inf
-    assert 0.5 < default.info["peak_rel_change_half_modes"] / err < 2.0
-    assert abs(default.info["M_R_peak_extrapolated"] - p_inf) / p_inf < err / 5
+    fine = pl.post_lock(case, st, n_modes=480)
+    truth = fine.M_R_peak
+    err = abs(default.M_R_peak - truth)
+    assert err <= pl.MODAL_TOL * truth
+    assert err <= default.info["M_R_peak_error"] + fine.info["M_R_peak_error"]
+    assert default.info["n_modes"] <= pl.N_MODES_MAX
+
+
+def test_extrapolation_only_where_the_sequence_is_monotone():
+    # fixed hub: C/N from below, so Richardson; free hub m_R = 1 from the f4 lock-up state: the
+    # sums of 15, 30, 60, 120 modes rise, rise, fall (the modes beat), so the plain sum
+    fixed = pl.post_lock(Case(k=0.2, m_T=2.0), flexible_state(Case(k=0.2, m_T=2.0)), n_modes=120)
+    free_case = Case(k=0.1, m_T=1.0, m_R=1.0)
+    free = pl.post_lock(free_case, lock_state(deploy(free_case, "f4")), n_modes=120)
+    assert fixed.info["extrapolated"] and fixed.M_R_peak > fixed.info["M_R_peak_sum"]
+    assert not free.info["extrapolated"] and free.M_R_peak == free.info["M_R_peak_sum"]
 
 
 def test_post_lock_result_window_and_peak():
@@ -231,9 +249,10 @@ def test_post_lock_result_window_and_peak():
     # M_R(tau_D) is the curvature of the projected initial shape: w W_dep''(0) = 3 w
     assert r.M_R[0] == pytest.approx(3 * st.w, rel=1e-3)
     # the peak is at least the sampled maximum, and attained where reported
-    assert r.M_R_peak >= np.abs(r.M_R).max()
+    plain = r.info["M_R_peak_sum"]
+    assert plain >= np.abs(r.M_R).max()
     resp = pl.response(case, st, 20)
-    assert abs(resp.root_moment(r.info["tau_peak"])[0]) == pytest.approx(r.M_R_peak, rel=1e-12)
-    # brute force on a very fine grid never beats the reported peak
+    assert abs(resp.root_moment(r.info["tau_peak"])[0]) == pytest.approx(plain, rel=1e-12)
+    # brute force on a very fine grid never beats the plain sum's peak
     t = np.linspace(st.tau_D, st.tau_D + r.window, 200001)
-    assert np.abs(resp.root_moment(t)).max() <= r.M_R_peak * (1 + 1e-12)
+    assert np.abs(resp.root_moment(t)).max() <= plain * (1 + 1e-12)

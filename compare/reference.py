@@ -1,0 +1,226 @@
+"""The reference table: converged full-model answers with error bars, for benchmarking engines.
+
+``load()`` reads the table shipped with the package (compare/reference.json); the command that
+made it is
+
+    python -m boomdeploy.compare.reference [--workers N]      # about 10 min on 2 cores
+
+which runs ``ReferenceEngine`` on ``CASES`` through compare.sweep (a process pool, each case
+cached under .boomdeploy-cache/ as it finishes) and writes the file with its provenance.
+
+Method.  Each case runs the Exudyn model (boomdeploy.models) at three discretisations, each
+halving the mesh and the step of the one before: L1 = models.accuracy.start(case) (the default
+answer's discretisation), L2, L3.  The reference is L3; its error bar is 3 |L3 - L2| for every
+scalar (the pair rule of models/accuracy.py, one level finer than the default answer); the
+observed order p = log2(|L2 - L1| / |L3 - L2|) is recorded beside it.  Undamped cases whose first
+passage is fragile carry that warning, and their bars say how far the passage moves.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ..case import Case
+from ..provenance import stamp
+from ..result import QUANTITIES, Caveat, Concern, Deployment, Errors, Histories, Status
+
+INF = math.inf
+POST_LOCK_PERIODS = 1.5
+POST_LOCK_K_MAX = 1.0
+"""Post-lock-up moments are in the table for k <= 1, the memo's fig 9 range (below the threshold,
+where the root moment is the design load); above it a locked period is tens of tau long and the
+finest run would cost minutes per case."""
+HISTORY_POINTS = 201
+
+# (name, k, m_T, m_R, zeta): damped and undamped, fixed and free hub, m_T 0.5-2, k 0.05-30
+_TABLE = [
+    *[(f"fixed-mT1-k{k:g}-z0.02", k, 1.0, INF, 0.02) for k in (0.05, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0)],
+    *[(f"fixed-mT1-k{k:g}-z0", k, 1.0, INF, 0.0) for k in (0.05, 0.1, 0.3, 1.0, 3.0, 10.0)],
+    *[(f"fixed-mT{m:g}-k{k:g}-z0.02", k, m, INF, 0.02) for m in (0.5, 2.0) for k in (0.1, 1.0, 10.0)],
+    *[(f"free-mR1-mT1-k{k:g}-z0.02", k, 1.0, 1.0, 0.02) for k in (0.05, 0.3, 1.0, 3.0)],
+    *[(f"free-mR1-mT1-k{k:g}-z0", k, 1.0, 1.0, 0.0) for k in (0.1, 1.0)],
+    *[(f"free-mR0.5-mT2-k{k:g}-z0.02", k, 2.0, 0.5, 0.02) for k in (0.2, 2.0)],
+    ("free-mR2-mT0.5-k0.5-z0", 0.5, 0.5, 2.0, 0.0),
+]
+CASES = tuple((name, Case(k=k, m_T=m_T, m_R=m_R, zeta=zeta)) for name, k, m_T, m_R, zeta in _TABLE)
+
+
+@dataclass(frozen=True)
+class ReferenceEngine:
+    """The reference answer of one case (module docstring): an engine, so that compare.sweep
+    runs the table on a pool with its cache.  info holds the ladder and the histories."""
+
+    post_lock_periods: float = POST_LOCK_PERIODS
+
+    @property
+    def name(self) -> str:
+        return "reference"
+
+    @property
+    def key(self) -> str:
+        from .engines import _key
+
+        v = stamp()
+        return _key(self.name, {"post_lock_periods": self.post_lock_periods, "history_points": HISTORY_POINTS},
+                    f"{v['boomdeploy']}+{v['source']}+exudyn{v['exudyn']}")
+
+    def __call__(self, case: Case) -> Deployment:
+        from dataclasses import replace
+
+        from ..models import deploy
+        from ..models.accuracy import errors, start
+
+        periods = self.post_lock_periods if case.k <= POST_LOCK_K_MAX else None
+        L1 = start(case)
+        ladder = [L1, L1.finer(), L1.finer().finer()]
+        runs = [deploy(case, n_el=d.n_el, dtau=d.dtau, estimate=False, post_lock_periods=periods)
+                for d in ladder]
+        rungs = [{"n_el": d.n_el, "dtau": d.dtau, "status": r.status.value, "failure":
+                  None if r.failure is None else r.failure.value,
+                  **{q: _value(r, q) for q in QUANTITIES}} for d, r in zip(ladder, runs)]
+        ref = runs[-1]
+        info = {"ladder": rungs, "post_lock_periods": periods}
+        if ref.histories is not None:
+            h = ref.histories
+            tau = np.linspace(h.tau[0], h.tau[-1], HISTORY_POINTS)
+            info["histories"] = {"tau": tau.tolist(),
+                                 **{f: np.interp(tau, h.tau, getattr(h, f)).tolist() for f in ("theta", "v", "w")}}
+        if not all(r.locked for r in runs[1:]):
+            return replace(ref, info=info)
+        e = errors(runs[2], runs[1], ladder[2])
+        orders = {q: _order(*(rung[q] for rung in rungs)) for q in QUANTITIES}
+        info["observed_order"] = orders
+        return replace(ref, errors=e, info=info)
+
+
+def _value(r: Deployment, q: str) -> float | None:
+    x = (r.post_lock.M_R_peak if r.post_lock is not None else math.nan) if q == "M_R_peak" else getattr(r, q)
+    return float(x) if math.isfinite(x) else None
+
+
+def _order(a, b, c) -> float | None:
+    """log2(|b - a| / |c - b|): the observed order of three runs each halving h (None if undefined)."""
+    if None in (a, b, c) or b == a or c == b:
+        return None
+    return math.log2(abs(b - a) / abs(c - b))
+
+
+@dataclass(frozen=True)
+class ReferenceCase:
+    """One row of the reference table: the case, the converged answer and its error bars."""
+
+    name: str
+    case: Case
+    post_lock_periods: float | None
+    status: Status
+    tau_D: float
+    w_lock: float
+    theta_dot_lock: float
+    v_lock: float
+    M_R_peak: float
+    errors: Errors
+    warnings: tuple[Caveat, ...] = ()
+    histories: Histories | None = None
+    observed_order: dict = field(default_factory=dict)
+    ladder: tuple = ()
+
+    @property
+    def fragile(self) -> bool:
+        """A fragile first passage: tau_D may jump under small changes (its bar says how far)."""
+        return any(w.kind is Concern.FRAGILE_PASSAGE for w in self.warnings)
+
+    def value(self, q: str) -> float:
+        return getattr(self, q)
+
+
+def _num(x) -> float:
+    return math.nan if x is None else float(x)
+
+
+def _from_row(name: str, row: dict) -> ReferenceCase:
+    h = row["info"].get("histories")
+    hist = None if h is None else Histories(*(np.asarray(h[f]) for f in ("tau", "theta", "v", "w")))
+    e = row.get("errors") or {}
+    return ReferenceCase(
+        name=name, case=Case.from_dict(row["case"]), post_lock_periods=row["info"]["post_lock_periods"],
+        status=Status(row["status"]), **{q: _num(row.get(q)) for q in QUANTITIES},
+        errors=Errors(**{q: _num(e.get(q)) for q in QUANTITIES}, method=e.get("method", "")),
+        warnings=tuple(Caveat(Concern(w["kind"]), w["message"], _num(w["tau"]), _num(w["margin"]))
+                       for w in row.get("warnings", [])),
+        histories=hist, observed_order=row["info"].get("observed_order", {}),
+        ladder=tuple(row["info"]["ladder"]))
+
+
+DATA = "reference.json"
+
+
+def load(path: str | Path | None = None) -> tuple[ReferenceCase, ...]:
+    """The reference table (the shipped one, or the file at ``path``)."""
+    text = Path(path).read_text() if path is not None else \
+        resources.files("boomdeploy.compare").joinpath(DATA).read_text()
+    doc = json.loads(text)
+    return tuple(_from_row(c["name"], c["result"]) for c in doc["cases"])
+
+
+def build(out: str | Path, *, workers: int | None = None, cache_dir: str | Path | None = ".boomdeploy-cache",
+          progress: bool = True) -> Path:
+    """Compute the table (CASES x ReferenceEngine) and write it to ``out`` with its provenance."""
+    from .files import atomic_write
+    from .sweep import sweep
+
+    engine = ReferenceEngine()
+    res = sweep([engine], [c for _, c in CASES], cache_dir=cache_dir, workers=workers, progress=progress)
+    doc = {"what": "boomdeploy reference table: converged Exudyn answers with error bars",
+           "method": __doc__.split("Method.")[1].strip(), "engine_key": engine.key,
+           "command": "python -m boomdeploy.compare.reference", "provenance": stamp(),
+           "cases": [{"name": name, "result": {k: v for k, v in row.items() if k != "provenance"}}
+                     for (name, _), row in zip(CASES, res.rows)]}
+    out = Path(out)
+    atomic_write(out, json.dumps(doc, indent=1, sort_keys=True) + "\n")
+    return out
+
+
+def markdown(table: tuple[ReferenceCase, ...]) -> str:
+    """The table as the page docs/reference.md shows it: value +- bar, observed orders, warnings."""
+    def cell(r, q):
+        v, e = r.value(q), getattr(r.errors, q)
+        return "-" if not math.isfinite(v) else f"{v:.6g} +- {e:.1g}" if math.isfinite(e) else f"{v:.6g}"
+
+    def order(r, q):
+        p = r.observed_order.get(q)
+        return "-" if p is None else f"{p:.1f}"
+
+    lines = ["| case | k | m_T | m_R | zeta | tau_D | w_lock | theta_dot_lock | v_lock | M_R_peak | p(tau_D) | "
+             "p(w_lock) | warnings |", "|" + "---|" * 13]
+    for r in table:
+        c = r.case
+        lines.append(f"| {r.name} | {c.k:g} | {c.m_T:g} | {c.m_R:g} | {c.zeta:g} | "
+                     + " | ".join(cell(r, q) for q in QUANTITIES)
+                     + f" | {order(r, 'tau_D')} | {order(r, 'w_lock')} | "
+                     + ("; ".join(sorted({w.kind.value for w in r.warnings})) or "-") + " |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m boomdeploy.compare.reference", description=__doc__.splitlines()[0])
+    p.add_argument("--out", default=str(Path(__file__).with_name(DATA)), help="file to write (default: the shipped one)")
+    p.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    p.add_argument("--cache", default=".boomdeploy-cache", help="cache folder")
+    p.add_argument("--markdown", help="also write the table as Markdown to this file (docs/reference.md's table)")
+    a = p.parse_args(argv)
+    out = build(a.out, workers=a.workers, cache_dir=a.cache)
+    print(f"wrote {out}")
+    if a.markdown:
+        Path(a.markdown).write_text(markdown(load(out)))
+        print(f"wrote {a.markdown}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
