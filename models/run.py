@@ -14,7 +14,10 @@ Exudyn gives no way to set the generalized-alpha algorithmic accelerations back.
 from __future__ import annotations
 
 import math
+import signal
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import replace
 
 import exudyn as exu
@@ -37,6 +40,10 @@ _NEWTON_ATOL = 1e-10    # Newton absolute tolerance (Exudyn default), raised to 
 _FLOOR_FACTOR = 10.0    # absolute tolerance / estimated round-off floor of the residual
 WALL_LIMIT = 600.0      # s: default wall-clock guard of one deployment run
 _MAX_HALVINGS = 6       # fallback step halvings of a step whose Newton diverges
+_COST_LIMIT = 5e7       # element-steps beyond which a run needs allow_expensive: 300x the default run's
+                        # bound (n_el = 16, dtau = 1e-3, tau_max = 10), ~4 min at the ~5 us an
+                        # element-step costs (bench/bench_models.py, table 2: us/step/n_el)
+_MAX_STEPS = 2**31 - 1  # Exudyn counts steps in a 32-bit int: more wrap round to nonsense times
 
 
 def residual_floor(s: B.Spec) -> float:
@@ -104,31 +111,71 @@ def _solve(model: B.Model, ss) -> None:
 
 class StepWatch:
     """Post-step function: counts steps shorter than dtau (Exudyn's fallback halving), stops the
-    run at a wall-clock deadline or when ``go_on(q)`` is False (q: ODE2 coordinates as a list)."""
+    run at a wall-clock deadline, on Ctrl-C, or when ``go_on(q)`` is False (q: ODE2 coordinates)."""
 
     def __init__(self, model, dtau, tau1, deadline, go_on=None):
         self.sd, self.dtau, self.tau1, self.deadline, self.go_on = \
             model.mbs.systemData, dtau, tau1, deadline, go_on
         self.t_last, self.reduced, self.timeout = None, 0, False
+        self.interrupts, self.start = 0, time.perf_counter()
 
     def __call__(self, mbs, t):
         if self.t_last is not None and t - self.t_last < (1 - 1e-9) * self.dtau \
                 and t < self.tau1 - 1e-9 * self.dtau:
             self.reduced += 1
         self.t_last = t
+        if self.interrupts:
+            return False
         if time.perf_counter() > self.deadline:
             self.timeout = True
             return False
         return True if self.go_on is None else self.go_on(self.sd.GetODE2Coordinates())
 
     def solve(self, model, ss) -> None:
+        """Solve with this watch; KeyboardInterrupt after the solve if Ctrl-C came during it."""
         ti = ss.timeIntegration       # the fixed step is the interval over the step count, <= dtau
         self.dtau = (ti.endTime - ti.startTime) / ti.numberOfSteps
         model.mbs.SetPostStepUserFunction(self)
         try:
-            _solve(model, ss)
+            with self._deferred_interrupt():
+                _solve(model, ss)
+        except RunFailure:
+            if not self.interrupts:
+                raise
         finally:
             model.mbs.SetPostStepUserFunction(0)
+        if self.interrupts:
+            raise KeyboardInterrupt
+
+    def stopped_at(self) -> str:
+        """Where a wall-clock stop happened: the last step's tau (from the post-step function,
+        not Exudyn's system time) and the seconds spent."""
+        return (f"wall-clock limit reached at tau = {self.t_last:.6g} (step {self.dtau:.3g}) after "
+                f"{time.perf_counter() - self.start:.0f} s")
+
+    @contextmanager
+    def _deferred_interrupt(self):
+        """Exudyn catches every exception raised in a Python user function and turns it into a
+        failed solve (a KeyboardInterrupt would become a FAILED result with its traceback as
+        reason).  So, where Python's own SIGINT handler is in place (the main thread), the first
+        Ctrl-C only counts here and the post-step function stops the solve at the end of the step;
+        a second one raises at once.  Elsewhere (a pool worker that ignores SIGINT, a thread, a
+        custom handler) the handler is left alone."""
+        if threading.current_thread() is not threading.main_thread() or \
+                signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+            yield
+            return
+
+        def handler(signum, frame):
+            self.interrupts += 1
+            if self.interrupts > 1:
+                raise KeyboardInterrupt
+
+        previous = signal.signal(signal.SIGINT, handler)
+        try:
+            yield
+        finally:
+            signal.signal(signal.SIGINT, previous)
 
 
 def _sensor(model, name):
@@ -244,8 +291,7 @@ def post_lock(model: B.Model, tau_D: float, periods: float, dtau: float, spectra
     except RunFailure as err:
         raise RunFailure(err.failure, f"post-lock-up: {err.reason}") from None
     if watch.timeout:
-        raise RunFailure(Failure.WALL_CLOCK, f"post-lock-up: wall-clock limit reached at tau = "
-                                             f"{model.mbs.systemData.GetTime():.6g}")
+        raise RunFailure(Failure.WALL_CLOCK, f"post-lock-up: {watch.stopped_at()}")
     b, u = model.boom, model.spec.units
     kappa, torque = _sensor(model, "curvature"), _sensor(model, "lock")
     tau = tau_D + kappa[:, 0] - kappa[0, 0]
@@ -342,8 +388,7 @@ def _run(model: B.Model, info: dict, *, dtau, tau_max, post_lock_periods, spectr
         info["reduced_steps"] = watch.reduced
     hist = _histories(model, 0.0)
     if watch.timeout:
-        raise RunFailure(Failure.WALL_CLOCK, f"wall-clock limit reached at tau = {sd.GetTime():.6g} before "
-                                             "lock-up", hist)
+        raise RunFailure(Failure.WALL_CLOCK, f"{watch.stopped_at()} before lock-up", hist)
     if state["blown"] or not np.all(np.isfinite(hist.w)):
         raise RunFailure(Failure.BLOW_UP, f"motion blew up (|coordinate| > {_BLOW_UP} L) near tau = "
                                           f"{hist.tau[-1]:.4g}", hist)
@@ -394,10 +439,41 @@ def _mass(model, ss):
 def check_run(*, dtau, tau_max, post_lock_periods, spectral_radius, wall_limit=WALL_LIMIT) -> None:
     """Validate the run options; the message names the parameter."""
     positive("dtau", dtau)
-    if real("tau_max", tau_max) <= dtau:
-        raise ParameterError(f"tau_max must be > dtau, got {tau_max}")
+    if dtau >= real("tau_max", tau_max):
+        raise ParameterError(f"dtau must be < tau_max = {tau_max:g}, got {dtau:g}")
     if post_lock_periods is not None:
         check_periods("post_lock_periods", post_lock_periods)
     if not 0 <= real("spectral_radius", spectral_radius) <= 1:
         raise ParameterError(f"spectral_radius must be in [0, 1], got {spectral_radius}")
     positive("wall_limit", wall_limit)
+
+
+def estimated_cost(case: Case, *, n_el: int, dtau: float, tau_max: float,
+                   post_lock_periods: float | None = None, full: bool = False) -> tuple[float, float]:
+    """(element-steps, the longest stage's step count) of a run at most: deployment up to tau_max,
+    then the post-lock window.  The window uses Rayleigh's first frequency of a cantilever with a
+    tip mass, omega_1^2 = 3 EI / (L^3 (m_tip + 0.2357 m_boom)) (Blevins, Formulas for Natural
+    Frequency and Mode Shape, table 8-1), in tau units Omega_1^2 = 3 H1 / (k (m_T + 0.2357)):
+    within 3 % of the locked boom's for m_T = 0, exact as m_T grows."""
+    steps = tau_max / dtau
+    post = 0.0
+    if post_lock_periods is not None:
+        omega_1 = math.sqrt(3 * case.H1 / (case.k * (case.m_T + 0.2357)))
+        post = post_lock_periods * 2 * math.pi / omega_1 / dtau
+    return (2 if full else 1) * n_el * (steps + post), max(steps, post)
+
+
+def check_cost(case: Case, *, n_el: int, dtau: float, tau_max: float, post_lock_periods: float | None = None,
+               full: bool = False, allow_expensive: bool = False) -> None:
+    """Refuse, before anything is built, a run Exudyn cannot count (more than 2^31 - 1 steps in one
+    stage) or, unless ``allow_expensive``, one estimated beyond _COST_LIMIT element-steps."""
+    cost, steps = estimated_cost(case, n_el=n_el, dtau=dtau, tau_max=tau_max,
+                                 post_lock_periods=post_lock_periods, full=full)
+    if steps > _MAX_STEPS:
+        raise ParameterError(f"dtau = {dtau:g} makes {steps:.3g} steps, more than Exudyn's step counter "
+                             f"holds ({_MAX_STEPS}): raise dtau")
+    if cost > _COST_LIMIT and not allow_expensive:
+        raise ParameterError(f"n_el = {n_el}, dtau = {dtau:g}: an estimated {cost:.3g} element-steps (up to "
+                             f"tau_max = {tau_max:g}), {cost / _COST_LIMIT:.0f}x the {_COST_LIMIT:.0e} allowed "
+                             f"without allow_expensive=True (CLI: --allow-expensive); at ~5 us each, "
+                             f"{5e-6 * cost / 60:.0f} min")
