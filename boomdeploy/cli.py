@@ -1,13 +1,18 @@
 """The command line: ``boomdeploy run ...`` (and the commands later layers add).
 
-Errors in the input end with a one-line message that names the parameter and exit status 2.
+Exit status: 0 done (``run``: locked), 2 bad input (a one-line message naming the parameter),
+3 ``run`` ended without lock-up, 4 ``run`` failed, 1 any other error (one line, no traceback),
+130 interrupted (Ctrl-C), 141 stdout closed early (e.g. piped into ``head``).
 """
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
+import signal
 import sys
+import warnings
 
 from .case import Case, ParameterError
 
@@ -21,11 +26,22 @@ def _number(text: str) -> float:
 
 
 def _add_case_arguments(p: argparse.ArgumentParser, k_required: bool = True) -> None:
+    # defaults are Case's (None here: a sweep can tell a given value from a default)
     p.add_argument("--k", type=_number, required=k_required, help="stiffness parameter k = kbar L / EI (> 0)")
-    p.add_argument("--m-T", dest="m_T", type=_number, default=1.0, help="tip mass / boom mass (>= 0; default 1)")
-    p.add_argument("--m-R", dest="m_R", type=_number, default=math.inf,
+    p.add_argument("--m-T", dest="m_T", type=_number, help="tip mass / boom mass (>= 0; default 1)")
+    p.add_argument("--m-R", dest="m_R", type=_number,
                    help="half hub mass / boom mass (> 0, or inf for a fixed hub; default inf)")
-    p.add_argument("--zeta", type=_number, default=0.0, help="root damping ratio, 0 <= zeta < 1 (default 0)")
+    p.add_argument("--zeta", type=_number, help="root damping ratio, 0 <= zeta < 1 (default 0)")
+
+
+def _given(args) -> dict:
+    """The case parameters given on the command line (the others take Case's defaults)."""
+    return {name: getattr(args, name) for name in FLAGS if getattr(args, name) is not None}
+
+
+def _add_allow_expensive(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--allow-expensive", dest="allow_expensive", action="store_true",
+                   help="Exudyn: run even where the estimated cost (elements x steps) is far beyond the usual")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -52,13 +68,14 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--n-el", dest="n_el", type=int,
                      help="Exudyn: cable elements per boom (default: chosen and refined to --tol-*)")
     run.add_argument("--dtau", type=_number, help="Exudyn: time step in tau (default: chosen and refined)")
-    run.add_argument("--tol-tau-D", dest="tol_tau_D", type=_number, default=1e-3,
+    run.add_argument("--tol-tau-D", dest="tol_tau_D", type=_number,
                      help="Exudyn: target error bar of tau_D when --n-el/--dtau are not given (default 1e-3)")
-    run.add_argument("--tol-w-lock", dest="tol_w_lock", type=_number, default=2e-3,
+    run.add_argument("--tol-w-lock", dest="tol_w_lock", type=_number,
                      help="Exudyn: target error bar of w_lock/L (default 2e-3)")
     run.add_argument("--tau-max", dest="tau_max", type=_number,
                      help="no lock-up by this tau is status no-lockup (default: 3 damped rigid lock-up "
                           "times, at least 10 for Exudyn and 100 for the reduced levels)")
+    _add_allow_expensive(run)
     run.add_argument("--json", action="store_true", help="print one JSON object")
 
     cmp_ = sub.add_parser("compare", help="one case on several models: the error table against the first")
@@ -66,6 +83,7 @@ def _parser() -> argparse.ArgumentParser:
     _add_case_arguments(cmp_)
     cmp_.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS")
     cmp_.add_argument("--out", help="also write the table to this .csv or .md file")
+    _add_allow_expensive(cmp_)
 
     sw = sub.add_parser("sweep", help="models over a range of one parameter; writes a CSV")
     sw.add_argument("--models", default="f4", help="comma-separated: levels, exudyn[:n_el=N:dtau=D]")
@@ -79,10 +97,12 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--out", default="sweep.csv", help="CSV of all points (default sweep.csv); failures "
                     "go to the same name with .failures.csv")
     sw.add_argument("--cache", default=".boomdeploy-cache", help="cache folder (default .boomdeploy-cache)")
-    sw.add_argument("--no-cache", action="store_true", help="compute every point again")
+    sw.add_argument("--no-cache", action="store_true",
+                    help="compute every point again (the results still go to the cache)")
     sw.add_argument("--workers", type=int, help="local processes (default: all cores)")
     sw.add_argument("--scheduler", help="address of a Dask distributed scheduler to run on instead")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_allow_expensive(sw)
 
     rep = sub.add_parser("reproduce", help="regenerate the memo's figures 3-9, check its claims, and more")
     rep.add_argument("--out", default="out", help="output folder (default out/); its cache/ makes reruns cheap")
@@ -92,22 +112,33 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+EXIT = {"locked": 0, "no-lockup": 3, "failed": 4}
+"""``run``'s exit status by the result's status (README, "Exit status")."""
+
+
 def _run(args) -> int:
-    case = Case(k=args.k, m_T=args.m_T, m_R=args.m_R, zeta=args.zeta)
+    case = Case(**_given(args))
     _check_post_lock(args.post_lock)
     from .compare.engines import ExudynEngine, ReducedEngine
 
     if args.model == "exudyn":
+        tol = {name: getattr(args, name) for name in ("tol_tau_D", "tol_w_lock") if getattr(args, name) is not None}
         engine = ExudynEngine(args.n_el, args.dtau, args.post_lock, tau_max=args.tau_max,
-                              tol_tau_D=args.tol_tau_D, tol_w_lock=args.tol_w_lock)
+                              allow_expensive=args.allow_expensive, **tol)
     else:
+        given = [flag for flag, v in (("--n-el", args.n_el), ("--dtau", args.dtau), ("--tol-tau-D", args.tol_tau_D),
+                                      ("--tol-w-lock", args.tol_w_lock),
+                                      ("--allow-expensive", args.allow_expensive or None)) if v is not None]
+        if given:
+            raise ParameterError(f"{', '.join(given)}: only for --model exudyn, not the reduced level "
+                                 f"{args.model!r}")
         engine = ReducedEngine(args.model, args.post_lock, tau_max=args.tau_max)
     summary = engine(case).summary()
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
         print(format_table(summary))
-    return 0
+    return EXIT[summary["status"]]
 
 
 def _check_post_lock(periods):
@@ -118,22 +149,37 @@ def _check_post_lock(periods):
 
 
 def _check_out(path: str) -> None:
-    """Refuse a table name before the computation, not after it."""
+    """Refuse a table name, or a place it cannot be written, before the computation, not after it."""
+    from .compare.files import check_file
+
     if not path.endswith((".csv", ".md")):
         raise ParameterError(f"--out must end in .csv or .md, got {path!r}")
+    check_file("--out", path)
 
 
-def _grid_number(text: str) -> float:
+def _grid_number(flag: str, text: str) -> float:
     try:
-        return _number(text)
+        x = _number(text)
     except argparse.ArgumentTypeError as exc:
-        raise ParameterError(f"--values/--logspace/--linspace: {exc}") from None
+        raise ParameterError(f"{flag}: {exc}") from None
+    if math.isnan(x):
+        raise ParameterError(f"{flag}: not a number: {text!r}")
+    return x
 
 
-def _engines(text: str, post_lock):
+def _engines(text: str, post_lock, allow_expensive: bool = False):
+    import dataclasses
+
     from .compare import get_engine
+    from .compare.engines import ExudynEngine
 
-    return [get_engine(w, post_lock_periods=post_lock) for w in text.split(",") if w.strip()]
+    engines = [get_engine(w, post_lock_periods=post_lock) for w in text.split(",") if w.strip()]
+    if allow_expensive:
+        if not any(isinstance(e, ExudynEngine) for e in engines):
+            raise ParameterError("--allow-expensive: only for the exudyn model, not in --models")
+        engines = [dataclasses.replace(e, allow_expensive=True) if isinstance(e, ExudynEngine) else e
+                   for e in engines]
+    return engines
 
 
 def _compare(args) -> int:
@@ -143,8 +189,8 @@ def _compare(args) -> int:
     _check_post_lock(args.post_lock)
     if args.out:
         _check_out(args.out)
-    case = Case(k=args.k, m_T=args.m_T, m_R=args.m_R, zeta=args.zeta)
-    engines = _engines(args.models, args.post_lock)
+    case = Case(**_given(args))
+    engines = _engines(args.models, args.post_lock, args.allow_expensive)
     if len(engines) < 2:
         raise ParameterError("--models needs at least two models to compare")
     results, rows = compare_case(case, engines)
@@ -161,10 +207,13 @@ def _grid(args) -> list[float]:
     import numpy as np
 
     if args.values is not None:
-        vals = [_grid_number(v) for v in args.values.split(",") if v.strip()]
+        vals = [_grid_number("--values", v) for v in args.values.split(",") if v.strip()]
     else:
+        flag = "--logspace" if args.logspace else "--linspace"
         a, b, n = args.logspace or args.linspace
-        a, b = _grid_number(a), _grid_number(b)
+        a, b = _grid_number(flag, a), _grid_number(flag, b)
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise ParameterError(f"{flag} needs finite START and STOP, got {a} and {b}")
         if not n.isdigit():
             raise ParameterError(f"the number of values must be a whole number, got {n!r}")
         n = int(n)
@@ -182,47 +231,61 @@ def _sweep(args) -> int:
     from pathlib import Path
 
     from .compare import sweep, write_table
+    from .compare.files import check_folder
 
     _check_post_lock(args.post_lock)
     _check_out(args.out)
     vals = _grid(args)
-    base = {"k": args.k, "m_T": args.m_T, "m_R": args.m_R, "zeta": args.zeta}
+    base = _given(args)
+    if args.param in base:
+        raise ParameterError(f"{FLAGS[args.param]} is swept by --param {args.param}: give its values in "
+                             "--values/--logspace/--linspace only")
     if args.k is None and args.param != "k":
         raise ParameterError("argument --k: required unless --param k")
+    if args.scheduler is not None and args.workers is not None:
+        raise ParameterError("--workers: a Dask --scheduler runs on its own workers; give one of the two")
     if args.param == "n_el":
         import dataclasses
 
         from .compare.engines import ExudynEngine
 
-        engines = _engines(args.models, args.post_lock)
+        engines = _engines(args.models, args.post_lock, args.allow_expensive)
         if len(engines) != 1 or not isinstance(engines[0], ExudynEngine):
             raise ParameterError("--param n_el sweeps the exudyn model: give --models exudyn[:dtau=D]")
-        if any(v != int(v) or v < 1 for v in vals):
+        if any(not math.isfinite(v) or v != int(v) or v < 1 for v in vals):
             raise ParameterError(f"--param n_el takes whole numbers >= 1, got {vals}")
         engines = [dataclasses.replace(engines[0], n_el=int(v)) for v in vals]
         cases = [Case(**base)]
     else:
-        engines = _engines(args.models, args.post_lock)
+        engines = _engines(args.models, args.post_lock, args.allow_expensive)
         cases = [Case(**{**base, args.param: v}) for v in vals]
-    result = sweep(engines, cases, cache_dir=None if args.no_cache else args.cache, workers=args.workers,
+    check_folder("--cache", args.cache)
+    result = sweep(engines, cases, cache_dir=args.cache, refresh=args.no_cache, workers=args.workers,
                    scheduler=args.scheduler, progress=not args.no_progress)
     meta = {"sweep": {"param": args.param, "values": vals, "models": [e.key for e in engines], **{
-        k: (v if v != math.inf else "inf") for k, v in base.items() if k != args.param}}}
+        k: (v if v != math.inf else "inf") for k, v in base.items()}}}
     out = Path(args.out)
-    write_table(out, result.rows, meta, "boomdeploy sweep")
     failures = out.with_name(out.stem + ".failures.csv")
-    write_table(failures, [{k: r.get(k) for k in ("model", "k", "m_T", "m_R", "zeta", "status", "reason")}
-                           for r in result.failures], meta, "boomdeploy sweep failures")
-    print(f"{len(result.rows)} points ({result.computed} computed, {len(result.rows) - result.computed} "
-          f"from the cache), {len(result.failures)} without lock-up: {out}, {failures}")
+    try:
+        write_table(out, result.rows, meta, "boomdeploy sweep")
+        write_table(failures, [{k: r.get(k) for k in ("model", "k", "m_T", "m_R", "zeta", "status", "reason")}
+                               for r in result.failures], meta, "boomdeploy sweep failures")
+    except OSError as err:
+        raise OSError(err.errno, f"{err.strerror} (every point is in the cache {args.cache}: "
+                                 "the same command writes the table without computing)") from None
+    repeated = f", {result.repeated} repeated" if result.repeated else ""
+    print(f"{len(result.rows)} points ({result.computed} computed, {result.cached} from the cache{repeated}), "
+          f"{len(result.failures)} without lock-up: {out}, {failures}")
     return 0
 
 
 def _reproduce(args) -> int:
+    from .compare.files import check_folder
     from .compare.reproduce import FULL, QUICK, reproduce
 
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    check_folder("--out", args.out)
     index = reproduce(args.out, QUICK if args.quick else FULL, workers=args.workers,
                       progress=not args.no_progress)
     print(f"wrote {index}")
@@ -244,19 +307,31 @@ def format_table(summary: dict) -> str:
     return "\n".join(f"{str(k):<{width}}  {v}" for k, v in rows)
 
 
+def _one_line_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"boomdeploy: warning: {message}", file=sys.stderr)
+
+
 def main(argv=None) -> int:
     parser = _parser()
     args = parser.parse_args(argv)
     try:
-        return {"run": _run, "compare": _compare, "sweep": _sweep, "reproduce": _reproduce}[args.command](args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _one_line_warning
+            return {"run": _run, "compare": _compare, "sweep": _sweep, "reproduce": _reproduce}[args.command](args)
     except ParameterError as exc:
         name = str(exc).split()[0]
         where = f"argument {FLAGS[name]}: " if name in FLAGS else ""
         print(f"boomdeploy: error: {where}{exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("boomdeploy: interrupted (finished points are in the cache)", file=sys.stderr)
+        cache = {"sweep": getattr(args, "cache", None), "reproduce": os.path.join(getattr(args, "out", ""), "cache")}
+        kept = f": finished points are in the cache {cache[args.command]}" if args.command in cache else ""
+        print(f"boomdeploy: interrupted{kept}", file=sys.stderr)
         return 130
+    except BrokenPipeError:   # the reader left (| head): no more output, no traceback at exit's flush
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 128 + signal.SIGPIPE
     except Exception as exc:  # the CLI's promise: a message, never a traceback
-        print(f"boomdeploy: error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        what = "" if isinstance(exc, OSError) else f"{type(exc).__name__}: "
+        print(f"boomdeploy: error: {what}{exc}", file=sys.stderr)
         return 1

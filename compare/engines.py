@@ -5,6 +5,7 @@ compare/ knows engines only through this interface:
     engine.name   a short label ("f4", "exudyn", "mycode")
     engine.key    a stable string of name, options and version: the cache key
     engine(case)  -> boomdeploy.Deployment
+    engine.check(case)  optional: ParameterError before a sweep starts (e.g. a cost guard)
 
 The reduced levels and the Exudyn model are the first engines; a third-party code plugs in with
 ``Adapter`` (see docs/engines.md).  Engines are small frozen dataclasses, so they pickle into
@@ -78,15 +79,23 @@ class ExudynEngine:
     tau_max: float | None = None
     tol_tau_D: float = 1e-3
     tol_w_lock: float = 2e-3
+    allow_expensive: bool = False     # run beyond the cost guard (not in the key: same results)
 
     @property
     def name(self) -> str:
         return "exudyn"
 
+    def check(self, case: Case) -> None:
+        """The cost guard, before a sweep starts (ParameterError beyond it)."""
+        from ..models.run import check_cost
+
+        check_cost(case, n_el=self.n_el, dtau=self.dtau, tau_max=10.0, post_lock_periods=self.post_lock_periods,
+                   full=self.full, allow_expensive=self.allow_expensive)
+
     @property
     def key(self) -> str:
         v = stamp()
-        options = {f: getattr(self, f) for f in self.__dataclass_fields__}
+        options = {f: getattr(self, f) for f in self.__dataclass_fields__ if f != "allow_expensive"}
         return _key(self.name, options, f"{v['boomdeploy']}+{v['source']}+exudyn{v['exudyn']}")
 
     def __call__(self, case: Case) -> Deployment:
@@ -94,7 +103,8 @@ class ExudynEngine:
 
         return deploy(case, n_el=self.n_el, dtau=self.dtau, post_lock_periods=self.post_lock_periods,
                       full=self.full, estimate=self.estimate, tau_max=self.tau_max,
-                      tol=Accuracy(tau_D=self.tol_tau_D, w_lock=self.tol_w_lock))
+                      tol=Accuracy(tau_D=self.tol_tau_D, w_lock=self.tol_w_lock),
+                      allow_expensive=self.allow_expensive)
 
 
 @dataclass(frozen=True)
@@ -145,7 +155,7 @@ def get_engine(spec: str, *, post_lock_periods: float | None = None) -> Engine:
             raise ParameterError(f"the reduced level {name!r} takes no options, got {sorted(options)}")
         return ReducedEngine(name, post_lock_periods)
     if name == "exudyn":
-        known = set(ExudynEngine.__dataclass_fields__) - {"post_lock_periods"}
+        known = set(ExudynEngine.__dataclass_fields__) - {"post_lock_periods", "allow_expensive"}   # CLI flags
         unknown = set(options) - known
         if unknown:
             raise ParameterError(f"unknown exudyn option(s) {sorted(unknown)}; known: {', '.join(sorted(known))}")

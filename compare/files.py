@@ -1,4 +1,5 @@
-"""Files that carry what made them: atomic writes, CSV and Markdown tables with provenance."""
+"""Files that carry what made them: atomic writes, CSV and Markdown tables with provenance; paths
+checked writable before the work that fills them."""
 from __future__ import annotations
 
 import csv
@@ -9,14 +10,19 @@ import os
 import tempfile
 from pathlib import Path
 
+from ..case import ParameterError
 from ..provenance import stamp
 
 
 def atomic_write(path: Path, text: str) -> None:
-    """Write text so that the file is either the old one or the whole new one, never half."""
+    """Write text so that the file is either the old one or the whole new one, never half.
+    An OSError names ``path``, not the temporary file beside it."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as err:
+        raise OSError(err.errno, f"cannot write {path}: {err.strerror}") from None
     try:
         with os.fdopen(fd, "w") as f:
             f.write(text)
@@ -24,9 +30,34 @@ def atomic_write(path: Path, text: str) -> None:
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)       # mkstemp makes 0600; a result file is for others too
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as err:
         os.unlink(tmp)
+        if isinstance(err, OSError):
+            raise OSError(err.errno, f"cannot write {path}: {err.strerror}") from None
         raise
+
+
+def check_folder(name: str, folder) -> Path:
+    """A folder that exists or can be made, and takes a file: refused now, not after the work."""
+    path = Path(folder)
+    if path.exists() and not path.is_dir():
+        raise ParameterError(f"{name} {str(path)!r} is an existing file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as err:
+        raise ParameterError(f"{name} {str(path)!r} is not a writable folder: {err.strerror}") from None
+    return path
+
+
+def check_file(name: str, path) -> Path:
+    """A file that atomic_write can make: its folder made and checked now, before the work."""
+    path = Path(path)
+    if path.is_dir():
+        raise ParameterError(f"{name} {str(path)!r} is a folder, not a file")
+    check_folder(f"{name}: the folder of", path.parent)
+    return path
 
 
 def _cell(x):

@@ -1,24 +1,31 @@
 """Sweeps: many (engine, case) points, cached on disk, on a process pool or a Dask cluster.
 
-Each finished point is written at once to the cache (one JSON file per point, atomic), keyed by
-the engine's key (name, options, version and source hash) and the case, so an interrupted sweep
-resumes without recomputing and loses nothing.  A point whose engine fails is recorded with its
-reason and the sweep goes on; a transient failure (boomdeploy.result.Failure: an exception, a
-wall-clock limit) is reported but not cached, so the next run tries it again.
+Each finished point is written at once to the cache (compare.cache: one checked JSON file per
+point, atomic), by the process that computed it, keyed by the engine's key (name, options,
+version and source hash) and the case, so an interrupted sweep resumes without recomputing and
+loses nothing.  A point whose engine fails is recorded with its reason and the sweep goes on; a
+transient failure (boomdeploy.result.Failure: an exception, a wall-clock limit) is reported but
+not cached, so the next run tries it again.
+
+Ctrl-C is an interrupt, never a failure: it ends the sweep at once (pool workers ignore SIGINT
+and are killed by the parent), and what finished before it is in the cache.  Workers end with
+their parent however it dies (``_worker_init``).
 """
 from __future__ import annotations
 
 import hashlib
 import json
 import os
+import signal
+import sys
+import threading
+import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
-from pathlib import Path
 
 from ..case import Case, ParameterError
-from ..result import Failure
+from .cache import Cache
 from .engines import Engine, safe_run
-from .files import atomic_write
 
 
 @dataclass(frozen=True)
@@ -39,14 +46,57 @@ def row(point: Point) -> dict:
             **{k: v for k, v in s.items() if k not in ("case", "model")}}
 
 
-def _run_chunk(items: list[tuple[str, Point]]) -> list[tuple[str, dict]]:
-    return [(key, row(p)) for key, p in items]
+def _run_chunk(items: list[tuple[str, Point]], cache: Cache | None = None) -> list[tuple[str, dict]]:
+    """Rows of the points; each one stored in ``cache`` (if given) as soon as it is computed."""
+    out = []
+    for key, p in items:
+        r = row(p)
+        if cache is not None:
+            cache.store(key, r)
+        out.append((key, r))
+    return out
+
+
+def _worker_init(parent: int) -> None:
+    """Pool worker start: leave Ctrl-C to the parent (the terminal sends SIGINT to the whole
+    process group; the parent kills the workers), and die with the parent, even by SIGKILL: on
+    Linux the kernel sends SIGKILL when the parent exits (prctl PR_SET_PDEATHSIG), elsewhere a
+    thread watches the parent's pid."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        PR_SET_PDEATHSIG = 1          # <linux/prctl.h>
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    else:
+        def watch():
+            while os.getppid() == parent:
+                time.sleep(0.5)
+            os._exit(1)
+
+        threading.Thread(target=watch, daemon=True).start()
+    if os.getppid() != parent:        # the parent died before the kernel was told
+        os._exit(1)
+
+
+def _kill_workers(pool: ProcessPoolExecutor) -> None:
+    """End a pool at once: kill its workers (shutdown would wait for their chunks; Python 3.14
+    has ProcessPoolExecutor.kill_workers for this), then drop the queued chunks."""
+    for proc in list((pool._processes or {}).values()):
+        proc.kill()
+    pool.shutdown(wait=False, cancel_futures=True)
 
 
 @dataclass(frozen=True)
 class SweepResult:
     rows: list[dict]        # in the order of the points
-    computed: int           # how many were computed (not read from the cache)
+    computed: int           # how many distinct points were computed
+    cached: int = 0         # how many distinct points were read from the cache
+
+    @property
+    def repeated(self) -> int:
+        """Rows that repeat a point given earlier in the same sweep (not computed twice)."""
+        return len(self.rows) - self.computed - self.cached
 
     @property
     def failures(self) -> list[dict]:
@@ -56,22 +106,31 @@ class SweepResult:
 
 def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathLike | None = None,
           workers: int | None = None, scheduler: str | None = None, progress: bool = True,
-          chunk: int | None = None) -> SweepResult:
+          chunk: int | None = None, refresh: bool = False) -> SweepResult:
     """Every engine on every case.  workers: processes of a local pool (default: all cores; 1
-    runs in this process); scheduler: the address of a Dask distributed scheduler instead."""
+    runs in this process); scheduler: the address of a Dask distributed scheduler instead;
+    refresh: compute every point again (the cache is written, not read).  Before the first point:
+    each engine's optional ``check(case)`` (e.g. the Exudyn cost guard) and the cache folder's
+    writability, so a sweep that cannot finish does not start."""
     points = [Point(e, c) for c in cases for e in engines]
     keys = [p.key for p in points]                 # a hash each: computed once
-    cache = Path(cache_dir) if cache_dir is not None else None
-    done: dict[str, dict] = {}
-    if cache is not None:
-        for key in keys:
-            f = cache / f"{key}.json"
-            if f.exists():
-                done[key] = json.loads(f.read_text())
-    todo = list({key: p for key, p in zip(keys, points) if key not in done}.items())
+    unique = dict(zip(keys, points))
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     if workers < 1:
         raise ParameterError(f"workers must be >= 1, got {workers}")
+    for p in unique.values():
+        check = getattr(p.engine, "check", None)
+        if check is not None:
+            check(p.case)
+    cache = Cache.open(cache_dir) if cache_dir is not None else None
+    done: dict[str, dict] = {}
+    if cache is not None and not refresh:
+        for key, p in unique.items():
+            r = cache.load(key, p.engine.key, p.case)
+            if r is not None:
+                done[key] = r
+    cached = len(done)
+    todo = [(key, p) for key, p in unique.items() if key not in done]
     size = chunk or max(1, min(64, len(todo) // (32 * workers)))   # ~32 chunks a worker: a short tail
     n_chunks = -(-len(todo) // size)
     # strided, not contiguous: neighbouring points cost alike (small k is slow), so this balances
@@ -80,8 +139,6 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
     def record(pairs):
         for key, r in pairs:
             done[key] = r
-            if cache is not None and not (r.get("failure") and Failure(r["failure"]).transient):
-                atomic_write(cache / f"{key}.json", json.dumps(r))
         bar.update(len(pairs))
 
     from tqdm.auto import tqdm       # here, not at import: notebooks that never show a bar stay quiet
@@ -91,15 +148,23 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
         if scheduler is not None:
             from dask.distributed import Client, as_completed as dask_completed
 
-            with Client(scheduler) as client:
+            with Client(scheduler) as client:   # its workers may not see the cache: stored here
                 futures = [client.submit(_run_chunk, c, pure=False) for c in chunks]
                 for fut in dask_completed(futures):
-                    record(fut.result())
+                    pairs = fut.result()
+                    for key, r in pairs if cache is not None else ():
+                        cache.store(key, r)
+                    record(pairs)
         elif workers == 1 or len(chunks) <= 1:
             for c in chunks:
-                record(_run_chunk(c))
+                record(_run_chunk(c, cache))
         else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                for fut in as_completed([pool.submit(_run_chunk, c) for c in chunks]):
+            pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),))
+            try:
+                for fut in as_completed([pool.submit(_run_chunk, c, cache) for c in chunks]):
                     record(fut.result())
-    return SweepResult(rows=[done[key] for key in keys], computed=len(todo))
+            except BaseException:       # Ctrl-C, a broken worker: end now; stored points stay
+                _kill_workers(pool)
+                raise
+            pool.shutdown()
+    return SweepResult(rows=[done[key] for key in keys], computed=len(todo), cached=cached)

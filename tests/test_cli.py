@@ -28,7 +28,7 @@ def test_json_carries_the_result_parameters_and_versions():
 
 
 def test_failed_level_reports_its_status_not_nan(capsys):
-    assert main(["run", "--model", "f1", "--k", "1", "--json"]) == 0
+    assert main(["run", "--model", "f1", "--k", "1", "--json"]) == 4       # failed: exit status 4
     d = json.loads(capsys.readouterr().out)
     assert d["status"] == "failed" and d["tau_D"] is None and "blow-up" in d["reason"]
 

@@ -1,0 +1,119 @@
+"""The sweep cache: one JSON file per point, checked on every read, healed where it is bad.
+
+An entry is ``{"format": 1, "sha256": ..., "row": {...}}``, the digest taken over the row's
+canonical JSON, written atomically (compare.files.atomic_write).  On read, an entry that does not
+parse, whose digest does not match, or whose row breaks the row schema (``check_row``) is reported
+as a CacheWarning naming its path, moved aside to ``<key>.bad`` and treated as absent, so the
+sweep computes that point again and goes on.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..case import Case
+from ..result import Failure, Status
+from .files import atomic_write, check_folder
+
+FORMAT = 1
+
+
+class CacheWarning(UserWarning):
+    """A cache entry was bad: reported, moved aside and recomputed."""
+
+
+def _digest(row: dict) -> str:
+    return hashlib.sha256(json.dumps(row, sort_keys=True).encode()).hexdigest()
+
+
+def check_row(row, engine_key: str, case: Case) -> None:
+    """ValueError unless ``row`` is a sweep row of this engine and case with a known status."""
+    if not isinstance(row, dict):
+        raise ValueError(f"the row is {type(row).__name__}, not an object")
+    if row.get("engine_key") != engine_key:
+        raise ValueError("the row belongs to another engine")
+    try:
+        same = Case.from_dict(row) == case
+    except (KeyError, TypeError, ValueError):
+        same = False
+    if not same:
+        raise ValueError("the row belongs to another case")
+    statuses = {s.value for s in Status}
+    if row.get("status") not in statuses:
+        raise ValueError(f"unknown status {row.get('status')!r} (known: {', '.join(sorted(statuses))})")
+    if not isinstance(row.get("reason"), str) or not isinstance(row.get("model"), str):
+        raise ValueError("model and reason must be strings")
+    failure = row.get("failure")
+    if failure is not None:
+        if failure not in {f.value for f in Failure} or row["status"] != Status.FAILED.value:
+            raise ValueError(f"failure {failure!r} is no failure of a failed row")
+        if Failure(failure).transient:
+            raise ValueError(f"a transient failure ({failure}) is never cached")
+    if row["status"] == Status.LOCKED.value:
+        tau_D = row.get("tau_D")
+        if isinstance(tau_D, bool) or not isinstance(tau_D, (int, float)) or not math.isfinite(tau_D):
+            raise ValueError(f"a locked row needs a finite tau_D, got {tau_D!r}")
+
+
+@dataclass(frozen=True)
+class Cache:
+    """A cache folder (made and checked writable by ``open``)."""
+
+    folder: Path
+
+    @classmethod
+    def open(cls, folder, name: str = "cache_dir") -> "Cache":
+        return cls(check_folder(name, folder))
+
+    def path(self, key: str) -> Path:
+        return self.folder / f"{key}.json"
+
+    def store(self, key: str, row: dict) -> None:
+        """Write one row, unless its failure is transient (it may not recur: not cached)."""
+        failure = row.get("failure")
+        if failure is not None and Failure(failure).transient:
+            return
+        atomic_write(self.path(key), json.dumps({"format": FORMAT, "sha256": _digest(row), "row": row}))
+
+    def load(self, key: str, engine_key: str, case: Case) -> dict | None:
+        """The row of ``key``, or None when absent or bad (a bad entry is reported and moved aside)."""
+        path = self.path(key)
+        try:
+            text = path.read_text()
+        except FileNotFoundError:
+            return None
+        except (OSError, UnicodeDecodeError) as err:
+            return self._heal(path, f"unreadable ({err})")
+        try:
+            entry = json.loads(text)
+        except ValueError as err:
+            return self._heal(path, f"not JSON ({err})")
+        if not isinstance(entry, dict) or entry.get("format") != FORMAT or "row" not in entry:
+            return self._heal(path, f"not a format-{FORMAT} cache entry")
+        row = entry["row"]
+        if entry.get("sha256") != _digest(row):
+            return self._heal(path, "its checksum does not match its content")
+        try:
+            check_row(row, engine_key, case)
+        except ValueError as err:
+            return self._heal(path, str(err))
+        return row
+
+    def _heal(self, path: Path, why: str) -> None:
+        bad = path.with_suffix(".bad")
+        try:
+            os.replace(path, bad)
+        except FileNotFoundError:      # a concurrent sweep on this cache moved it first
+            pass
+        except OSError as err:
+            warnings.warn(f"bad cache entry {path}: {why}; it could not be moved aside ({err.strerror}): "
+                          "computed again", CacheWarning, stacklevel=3)
+            return None
+        warnings.warn(f"bad cache entry {path}: {why}; moved to {bad.name} and computed again", CacheWarning,
+                      stacklevel=3)
+        return None
