@@ -324,8 +324,10 @@ def main(argv=None) -> int:
         print(f"boomdeploy: error: {where}{exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        cache = {"sweep": getattr(args, "cache", None), "reproduce": os.path.join(getattr(args, "out", ""), "cache")}
-        kept = f": finished points are in the cache {cache[args.command]}" if args.command in cache else ""
+        signal.signal(signal.SIGINT, signal.SIG_DFL)    # a second Ctrl-C ends the process at once
+        cache = args.cache if args.command == "sweep" else \
+            os.path.join(args.out, "cache") if args.command == "reproduce" else None
+        kept = f": finished points are in the cache {cache}" if cache else ""
         print(f"boomdeploy: interrupted{kept}", file=sys.stderr)
         return 130
     except BrokenPipeError:   # the reader left (| head): no more output, no traceback at exit's flush
