@@ -324,6 +324,26 @@ def test_sigkill_during_a_sweep_then_resume_gives_the_clean_rows(tmp_path):
     assert data[0] == data[1] and len(data[0]) == 16
 
 
+def test_concurrent_sweeps_on_one_cache_agree(tmp_path, capsys):
+    def args(out):
+        return ("sweep", "--models", "f4,f2", "--logspace", "0.05", "5", "60", "--workers", "1", "--cache",
+                str(tmp_path / "c"), "--out", str(tmp_path / out), "--no-progress")
+
+    procs = [start(*args(name)) for name in ("a.csv", "b.csv")]
+    try:
+        errs = [p.communicate(timeout=120)[1] for p in procs]
+    finally:
+        for p in procs:
+            cleanup(p)
+    assert [p.returncode for p in procs] == [0, 0], errs
+    data = [[{k: v for k, v in r.items() if k != "info"}
+             for r in csv.DictReader(line for line in (tmp_path / n).open() if not line.startswith("#"))]
+            for n in ("a.csv", "b.csv")]
+    assert data[0] == data[1] and len(data[0]) == 120
+    assert main(list(args("c.csv"))) == 0
+    assert "120 points (0 computed, 120 from the cache)" in capsys.readouterr().out    # all whole, valid
+
+
 # --------------------------------------------------------------------------- 5. cost guards
 
 @pytest.mark.parametrize("args,needle", [
