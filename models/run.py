@@ -97,78 +97,30 @@ def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
     return ss
 
 
-def _solve(model: B.Model, ss) -> None:
-    """Run Exudyn's implicit solver; RunFailure(SOLVER) when it breaks down."""
-    solver = exu.MainSolverImplicitSecondOrder()
-    try:
-        ok = solver.SolveSystem(model.mbs, ss)
-    except Exception as err:   # Exudyn raises on singular Jacobians and similar
-        raise RunFailure(Failure.SOLVER, f"Exudyn solver raised: {err}".strip()) from None
-    if not ok:
-        raise RunFailure(Failure.SOLVER, f"Exudyn solver failed at tau = {model.mbs.systemData.GetTime():.6g}: "
-                                         f"{solver.GetErrorString()}".strip())
+class Sigint:
+    """Ctrl-C during Exudyn solves, counted instead of raised.
 
+    Exudyn catches every exception raised in a Python user function (the post-step function, a
+    spring law) and turns it into a failed solve: a KeyboardInterrupt would become a FAILED
+    result with its traceback as reason.  So, while ``deferred()`` is active and Python's own
+    SIGINT handler is in place (the main thread), the first Ctrl-C only counts; the post-step
+    function (StepWatch) stops the solve at the end of the step and ``_solve`` raises
+    KeyboardInterrupt once Exudyn returns.  A second one raises at once.  Elsewhere (a pool worker
+    that ignores SIGINT, a thread, a custom handler) the handler is left alone."""
 
-class StepWatch:
-    """Post-step function: counts steps shorter than dtau (Exudyn's fallback halving), stops the
-    run at a wall-clock deadline, on Ctrl-C, or when ``go_on(q)`` is False (q: ODE2 coordinates)."""
-
-    def __init__(self, model, dtau, tau1, deadline, go_on=None):
-        self.sd, self.dtau, self.tau1, self.deadline, self.go_on = \
-            model.mbs.systemData, dtau, tau1, deadline, go_on
-        self.t_last, self.reduced, self.timeout = None, 0, False
-        self.interrupts, self.start = 0, time.perf_counter()
-
-    def __call__(self, mbs, t):
-        if self.t_last is not None and t - self.t_last < (1 - 1e-9) * self.dtau \
-                and t < self.tau1 - 1e-9 * self.dtau:
-            self.reduced += 1
-        self.t_last = t
-        if self.interrupts:
-            return False
-        if time.perf_counter() > self.deadline:
-            self.timeout = True
-            return False
-        return True if self.go_on is None else self.go_on(self.sd.GetODE2Coordinates())
-
-    def solve(self, model, ss) -> None:
-        """Solve with this watch; KeyboardInterrupt after the solve if Ctrl-C came during it."""
-        ti = ss.timeIntegration       # the fixed step is the interval over the step count, <= dtau
-        self.dtau = (ti.endTime - ti.startTime) / ti.numberOfSteps
-        model.mbs.SetPostStepUserFunction(self)
-        try:
-            with self._deferred_interrupt():
-                _solve(model, ss)
-        except RunFailure:
-            if not self.interrupts:
-                raise
-        finally:
-            model.mbs.SetPostStepUserFunction(0)
-        if self.interrupts:
-            raise KeyboardInterrupt
-
-    def stopped_at(self) -> str:
-        """Where a wall-clock stop happened: the last step's tau (from the post-step function,
-        not Exudyn's system time) and the seconds spent."""
-        return (f"wall-clock limit reached at tau = {self.t_last:.6g} (step {self.dtau:.3g}) after "
-                f"{time.perf_counter() - self.start:.0f} s")
+    def __init__(self):
+        self.count = 0
 
     @contextmanager
-    def _deferred_interrupt(self):
-        """Exudyn catches every exception raised in a Python user function and turns it into a
-        failed solve (a KeyboardInterrupt would become a FAILED result with its traceback as
-        reason).  So, where Python's own SIGINT handler is in place (the main thread), the first
-        Ctrl-C only counts here and the post-step function stops the solve at the end of the step;
-        a second one raises at once.  Elsewhere (a pool worker that ignores SIGINT, a thread, a
-        custom handler) the handler is left alone."""
+    def deferred(self):
         if threading.current_thread() is not threading.main_thread() or \
                 signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
             yield
             return
 
         def handler(signum, frame):
-            self.interrupts += 1
-            if self.interrupts > 1:
+            self.count += 1
+            if self.count > 1:
                 raise KeyboardInterrupt
 
         previous = signal.signal(signal.SIGINT, handler)
@@ -176,6 +128,64 @@ class StepWatch:
             yield
         finally:
             signal.signal(signal.SIGINT, previous)
+
+
+def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
+    """Run Exudyn's implicit solver; RunFailure(SOLVER) when it breaks down, KeyboardInterrupt
+    after it when Ctrl-C came during it (``sigint``: the count a post-step function reads)."""
+    sigint = Sigint() if sigint is None else sigint
+    solver = exu.MainSolverImplicitSecondOrder()
+    with sigint.deferred():
+        try:
+            ok = solver.SolveSystem(model.mbs, ss)
+        except Exception as err:   # Exudyn raises on singular Jacobians and similar
+            if sigint.count:
+                raise KeyboardInterrupt from None
+            raise RunFailure(Failure.SOLVER, f"Exudyn solver raised: {err}".strip()) from None
+    if sigint.count:
+        raise KeyboardInterrupt
+    if not ok:
+        raise RunFailure(Failure.SOLVER, f"Exudyn solver failed at tau = {model.mbs.systemData.GetTime():.6g}: "
+                                         f"{solver.GetErrorString()}".strip())
+
+
+class StepWatch:
+    """Post-step function: counts steps shorter than dtau (Exudyn's fallback halving), stops the
+    run at a wall-clock deadline, on Ctrl-C (``Sigint``), or when ``go_on(q)`` is False (q: ODE2
+    coordinates)."""
+
+    def __init__(self, model, dtau, tau1, deadline, go_on=None):
+        self.sd, self.dtau, self.tau1, self.deadline, self.go_on = \
+            model.mbs.systemData, dtau, tau1, deadline, go_on
+        self.t_last, self.reduced, self.timeout = None, 0, False
+        self.sigint, self.start = Sigint(), time.perf_counter()
+
+    def __call__(self, mbs, t):
+        if self.t_last is not None and t - self.t_last < (1 - 1e-9) * self.dtau \
+                and t < self.tau1 - 1e-9 * self.dtau:
+            self.reduced += 1
+        self.t_last = t
+        if self.sigint.count:
+            return False
+        if time.perf_counter() > self.deadline:
+            self.timeout = True
+            return False
+        return True if self.go_on is None else self.go_on(self.sd.GetODE2Coordinates())
+
+    def solve(self, model, ss) -> None:
+        ti = ss.timeIntegration       # the fixed step is the interval over the step count, <= dtau
+        self.dtau = (ti.endTime - ti.startTime) / ti.numberOfSteps
+        model.mbs.SetPostStepUserFunction(self)
+        try:
+            _solve(model, ss, self.sigint)
+        finally:
+            model.mbs.SetPostStepUserFunction(0)
+
+    def stopped_at(self) -> str:
+        """Where a wall-clock stop happened: the last step's tau (from the post-step function,
+        not Exudyn's system time) and the seconds spent."""
+        return (f"wall-clock limit reached at tau = {self.t_last:.6g} (step {self.dtau:.3g}) after "
+                f"{time.perf_counter() - self.start:.0f} s")
 
 
 def _sensor(model, name):
