@@ -86,11 +86,10 @@ class ExudynEngine:
         return "exudyn"
 
     def check(self, case: Case) -> None:
-        """The cost guard, before a sweep starts (ParameterError beyond it)."""
-        from ..models.run import check_cost
+        """What deploy refuses (the cost guard among it), before a sweep starts."""
+        from ..models.accuracy import plan
 
-        check_cost(case, n_el=self.n_el, dtau=self.dtau, tau_max=10.0, post_lock_periods=self.post_lock_periods,
-                   full=self.full, allow_expensive=self.allow_expensive)
+        plan(case, **self._options())
 
     @property
     def key(self) -> str:
@@ -99,12 +98,16 @@ class ExudynEngine:
         return _key(self.name, options, f"{v['boomdeploy']}+{v['source']}+exudyn{v['exudyn']}")
 
     def __call__(self, case: Case) -> Deployment:
-        from ..models import Accuracy, deploy
+        from ..models import deploy
 
-        return deploy(case, n_el=self.n_el, dtau=self.dtau, post_lock_periods=self.post_lock_periods,
-                      full=self.full, estimate=self.estimate, tau_max=self.tau_max,
-                      tol=Accuracy(tau_D=self.tol_tau_D, w_lock=self.tol_w_lock),
-                      allow_expensive=self.allow_expensive)
+        return deploy(case, **self._options())
+
+    def _options(self) -> dict:
+        from ..models import Accuracy
+
+        return dict(n_el=self.n_el, dtau=self.dtau, post_lock_periods=self.post_lock_periods, full=self.full,
+                    estimate=self.estimate, tau_max=self.tau_max,
+                    tol=Accuracy(tau_D=self.tol_tau_D, w_lock=self.tol_w_lock), allow_expensive=self.allow_expensive)
 
 
 @dataclass(frozen=True)

@@ -100,7 +100,7 @@ def resolved(case: Case, s: B.Spec) -> bool:
 def deploy(case: Case, *, n_el: int | None = None, dtau: float | None = None, tol: Accuracy = Accuracy(),
            estimate: bool = True, tau_max: float | None = None, post_lock_periods: float | None = None,
            full: bool = False, axial_factor: float | None = None, spectral_radius: float = 0.8,
-           wall_limit: float = R.WALL_LIMIT, **builder_options) -> Deployment:
+           wall_limit: float = R.WALL_LIMIT, allow_expensive: bool = False, **builder_options) -> Deployment:
     """Exudyn deployment of ``case`` on the memo's tau, with error bars (module docstring).
 
     n_el, dtau: the reported discretisation (cable elements per boom, fixed step in tau); both
@@ -111,30 +111,15 @@ def deploy(case: Case, *, n_el: int | None = None, dtau: float | None = None, to
     heavy damping).  post_lock_periods: window after lock-up in first-mode periods of the locked
     boom (None: no post-lock-up run).  full: both booms on one free hub (else the half model).
     axial_factor: EA L^2/EI (None: ``build.axial_factor_for(k)``).  spectral_radius:
-    generalized-alpha rho_inf.  wall_limit: wall-clock guard in s of each run.  builder_options:
+    generalized-alpha rho_inf.  wall_limit: wall-clock guard in s of each run.  allow_expensive:
+    run even where the estimated cost is far beyond the usual (``check_cost``).  builder_options:
     other ``build.Spec`` fields (spring_law, latch, hub_radius).
     """
-    if not isinstance(case, Case):
-        raise ParameterError(f"case must be a boomdeploy.Case, got {case!r}")
-    if not isinstance(tol, Accuracy):
-        raise ParameterError(f"tol must be a boomdeploy.models.Accuracy, got {tol!r}")
-    if not isinstance(estimate, bool):
-        raise ParameterError(f"estimate must be True or False, got {estimate!r}")
-    if not isinstance(full, bool):
-        raise ParameterError(f"full must be True or False, got {full!r}")
     adaptive = n_el is None and dtau is None
-    first = start(case)
-    first = first if adaptive else Discretisation(first.n_el if n_el is None else n_el,
-                                                  first.dtau if dtau is None else dtau)
-    tau_max = case.tau_limit(TAU_LIMIT_FLOOR) if tau_max is None else tau_max
-    R.check_run(dtau=first.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
-                spectral_radius=spectral_radius, wall_limit=wall_limit)
-    base = B.spec(case, n_el=first.n_el, full=full, axial_factor=axial_factor, **builder_options)
-    if not resolved(case, base):
-        raise ParameterError(
-            f"k = {case.k:g} is below what the full model resolves at n_el = {first.n_el}: the driving "
-            f"torque k pi/2 is within {RESOLUTION:g}x of the round-off of the elastic forces; the boom is "
-            "rigid there to |w/L| ~ k, use the rigid level (--model rigid)")
+    first, tau_max, base = plan(case, n_el=n_el, dtau=dtau, tol=tol, estimate=estimate, tau_max=tau_max,
+                                post_lock_periods=post_lock_periods, full=full, axial_factor=axial_factor,
+                                spectral_radius=spectral_radius, wall_limit=wall_limit,
+                                allow_expensive=allow_expensive, **builder_options)
     started = time.perf_counter()
 
     def run(d: Discretisation) -> Deployment:
@@ -170,6 +155,58 @@ def deploy(case: Case, *, n_el: int | None = None, dtau: float | None = None, to
                           f"{e.w_lock:.2g} (target {tol.w_lock:g}) at {d}"
                           + (f"; refinement stopped by {stop}" if adaptive else "")),)
     return _answer(fine, e, d, caveats, started)
+
+
+def plan(case: Case, *, n_el: int | None = None, dtau: float | None = None, tol: Accuracy = Accuracy(),
+         estimate: bool = True, tau_max: float | None = None, post_lock_periods: float | None = None,
+         full: bool = False, axial_factor: float | None = None, spectral_radius: float = 0.8,
+         wall_limit: float = R.WALL_LIMIT, allow_expensive: bool = False,
+         **builder_options) -> tuple[Discretisation, float, B.Spec]:
+    """What ``deploy`` (same options) checks and chooses before any run: the answer's first
+    discretisation, tau_max and the base Spec; ParameterError where deploy would refuse.  Cheap:
+    sweeps call it for every point before the first one (ExudynEngine.check)."""
+    if not isinstance(case, Case):
+        raise ParameterError(f"case must be a boomdeploy.Case, got {case!r}")
+    if not isinstance(tol, Accuracy):
+        raise ParameterError(f"tol must be a boomdeploy.models.Accuracy, got {tol!r}")
+    if not isinstance(estimate, bool):
+        raise ParameterError(f"estimate must be True or False, got {estimate!r}")
+    if not isinstance(full, bool):
+        raise ParameterError(f"full must be True or False, got {full!r}")
+    first = start(case)
+    if n_el is not None or dtau is not None:
+        first = Discretisation(first.n_el if n_el is None else n_el, first.dtau if dtau is None else dtau)
+    tau_max = case.tau_limit(TAU_LIMIT_FLOOR) if tau_max is None else tau_max
+    R.check_run(dtau=first.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
+                spectral_radius=spectral_radius, wall_limit=wall_limit)
+    base = B.spec(case, n_el=first.n_el, full=full, axial_factor=axial_factor, **builder_options)
+    if not resolved(case, base):
+        raise ParameterError(
+            f"k = {case.k:g} is below what the full model resolves at n_el = {first.n_el}: the driving "
+            f"torque k pi/2 is within {RESOLUTION:g}x of the round-off of the elastic forces; the boom is "
+            "rigid there to |w/L| ~ k, use the rigid level (--model rigid)")
+    check_cost(case, first, tau_max=tau_max, post_lock_periods=post_lock_periods, full=full, estimate=estimate,
+               allow_expensive=allow_expensive)
+    return first, tau_max, base
+
+
+def check_cost(case: Case, first: Discretisation, *, tau_max: float, post_lock_periods: float | None,
+               full: bool, estimate: bool, allow_expensive: bool) -> None:
+    """Refuse, before anything is built, a run Exudyn cannot count (more than 2^31 - 1 steps in one
+    stage) or, unless ``allow_expensive``, one estimated beyond run.COST_LIMIT element-steps:
+    the answer's run and its companion (a refinement beyond them is bounded by tol.wall)."""
+    runs = (first, first.coarser()) if estimate else (first,)
+    costs = [R.estimated_cost(case, n_el=d.n_el, dtau=d.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
+                              full=full) for d in runs]
+    steps, cost = max(c[1] for c in costs), sum(c[0] for c in costs)
+    if steps > R.MAX_STEPS:
+        raise ParameterError(f"dtau = {first.dtau:g} makes {steps:.3g} steps, more than Exudyn's step counter "
+                             f"holds ({R.MAX_STEPS}): raise dtau")
+    if cost > R.COST_LIMIT and not allow_expensive:
+        raise ParameterError(f"{first}: an estimated {cost:.3g} element-steps (up to tau_max = {tau_max:g}"
+                             f"{', with the companion run' if estimate else ''}), {cost / R.COST_LIMIT:.2g}x "
+                             f"the {R.COST_LIMIT:.0e} allowed without allow_expensive=True (CLI: "
+                             f"--allow-expensive); at ~5 us each, {5e-6 * cost / 60:.0f} min")
 
 
 def _answer(fine: Deployment, e: Errors | None, d: Discretisation, caveats, started) -> Deployment:

@@ -40,10 +40,10 @@ _NEWTON_ATOL = 1e-10    # Newton absolute tolerance (Exudyn default), raised to 
 _FLOOR_FACTOR = 10.0    # absolute tolerance / estimated round-off floor of the residual
 WALL_LIMIT = 600.0      # s: default wall-clock guard of one deployment run
 _MAX_HALVINGS = 6       # fallback step halvings of a step whose Newton diverges
-_COST_LIMIT = 5e7       # element-steps beyond which a run needs allow_expensive: 300x the default run's
+COST_LIMIT = 5e7        # element-steps beyond which a run needs allow_expensive: 300x the default run's
                         # bound (n_el = 16, dtau = 1e-3, tau_max = 10), ~4 min at the ~5 us an
                         # element-step costs (bench/bench_models.py, table 2: us/step/n_el)
-_MAX_STEPS = 2**31 - 1  # Exudyn counts steps in a 32-bit int: more wrap round to nonsense times
+MAX_STEPS = 2**31 - 1   # Exudyn counts steps in a 32-bit int: more wrap round to nonsense times
 
 
 def residual_floor(s: B.Spec) -> float:
@@ -472,18 +472,3 @@ def estimated_cost(case: Case, *, n_el: int, dtau: float, tau_max: float,
         post = post_lock_periods * 2 * math.pi / omega_1 / dtau
     return (2 if full else 1) * n_el * (steps + post), max(steps, post)
 
-
-def check_cost(case: Case, *, n_el: int, dtau: float, tau_max: float, post_lock_periods: float | None = None,
-               full: bool = False, allow_expensive: bool = False) -> None:
-    """Refuse, before anything is built, a run Exudyn cannot count (more than 2^31 - 1 steps in one
-    stage) or, unless ``allow_expensive``, one estimated beyond _COST_LIMIT element-steps."""
-    cost, steps = estimated_cost(case, n_el=n_el, dtau=dtau, tau_max=tau_max,
-                                 post_lock_periods=post_lock_periods, full=full)
-    if steps > _MAX_STEPS:
-        raise ParameterError(f"dtau = {dtau:g} makes {steps:.3g} steps, more than Exudyn's step counter "
-                             f"holds ({_MAX_STEPS}): raise dtau")
-    if cost > _COST_LIMIT and not allow_expensive:
-        raise ParameterError(f"n_el = {n_el}, dtau = {dtau:g}: an estimated {cost:.3g} element-steps (up to "
-                             f"tau_max = {tau_max:g}), {cost / _COST_LIMIT:.0f}x the {_COST_LIMIT:.0e} allowed "
-                             f"without allow_expensive=True (CLI: --allow-expensive); at ~5 us each, "
-                             f"{5e-6 * cost / 60:.0f} min")

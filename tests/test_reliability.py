@@ -361,7 +361,7 @@ def test_expensive_runs_are_refused_before_they_start(args, needle, capsys):
 
 
 def test_an_expensive_sweep_is_refused_before_its_first_point(tmp_path, capsys):
-    code = main(["sweep", "--models", "f4,exudyn:n_el=20000", "--values", "1", "--cache", str(tmp_path / "c"),
+    code = main(["sweep", "--models", "f4,exudyn:n_el=10000", "--values", "1", "--cache", str(tmp_path / "c"),
                  "--out", str(tmp_path / "s.csv"), "--no-progress"])
     assert code == 2 and "--allow-expensive" in capsys.readouterr().err
     assert not list(tmp_path.glob("c/*.json"))
@@ -380,7 +380,7 @@ def test_the_cost_estimate_counts_the_post_lock_window():
 
 
 def test_a_wall_clock_stop_reports_the_tau_it_reached():
-    r = deploy(Case(1.0), n_el=2, dtau=1e-6, wall_limit=0.5, allow_expensive=True)
+    r = deploy(Case(1.0), n_el=2, dtau=1e-6, wall_limit=0.5, estimate=False)
     assert r.status is Status.FAILED and r.failure is Failure.WALL_CLOCK
     tau = float(re.search(r"at tau = (\S+)", r.reason).group(1))
     assert 0 < tau == pytest.approx(r.histories.tau[-1], rel=1e-5)
