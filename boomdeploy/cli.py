@@ -244,6 +244,8 @@ def _sweep(args) -> int:
         raise ParameterError("argument --k: required unless --param k")
     if args.scheduler is not None and args.workers is not None:
         raise ParameterError("--workers: a Dask --scheduler runs on its own workers; give one of the two")
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
     if args.param == "n_el":
         import dataclasses
 

@@ -63,12 +63,13 @@ def _worker_init(parent: int) -> None:
     Linux the kernel sends SIGKILL when the parent exits (prctl PR_SET_PDEATHSIG), elsewhere a
     thread watches the parent's pid."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    told = False
     if sys.platform.startswith("linux"):
         import ctypes
 
         PR_SET_PDEATHSIG = 1          # <linux/prctl.h>
-        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
-    else:
+        told = ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0
+    if not told:
         def watch():
             while os.getppid() == parent:
                 time.sleep(0.5)
