@@ -30,6 +30,7 @@ from boomdeploy.result import Failure
 
 ROOT = Path(__file__).resolve().parents[1]
 SLOW_POINT = "exudyn:n_el=8:dtau=2e-5"      # ~5 s a point: a signal lands inside Exudyn's solve
+POOL_POINTS = "exudyn:n_el=8:dtau=5e-5"     # ~2 s a point
 QUICK_POINTS = "exudyn:n_el=4:dtau=2e-4"    # ~0.2 s a point
 
 
@@ -115,7 +116,7 @@ def test_ctrl_c_in_process_is_an_interrupt_not_a_failure(command, tmp_path):
 
 def test_ctrl_c_on_a_pool_sweep_ends_at_once_and_keeps_the_finished_points(tmp_path):
     cache = tmp_path / "c"
-    p = start("sweep", "--models", SLOW_POINT, "--logspace", "0.5", "5", "8", "--workers", "2",
+    p = start("sweep", "--models", POOL_POINTS, "--logspace", "0.5", "5", "8", "--workers", "2",
               "--cache", str(cache), "--out", str(tmp_path / "p.csv"), "--no-progress")
     try:
         wait_for(lambda: list(cache.glob("*.json")), what="a finished point")
@@ -243,6 +244,18 @@ def test_unwritable_paths_are_refused_before_the_first_point(where, flag, tmp_pa
     err = capsys.readouterr().err
     assert code == 2 and flag in err and len(err.splitlines()) == 1, err
     assert not list(tmp_path.glob("c/*.json"))                     # nothing was computed
+
+
+@pytest.mark.parametrize("command", [["compare", "--k", "1", "--models", "f4,linear", "--out"],
+                                     ["reproduce", "--quick", "--out"]], ids=["compare", "reproduce"])
+def test_compare_and_reproduce_refuse_an_unwritable_out_at_once(command, tmp_path, capsys):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    target = str(blocker / ("t.csv" if command[0] == "compare" else "o"))
+    t0 = time.perf_counter()
+    assert main([*command, target]) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and len(err.splitlines()) == 1 and time.perf_counter() - t0 < 5
 
 
 def test_a_failure_at_the_end_loses_nothing(tmp_path, capsys, monkeypatch):
