@@ -153,8 +153,9 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
                 futures = [client.submit(_run_chunk, c, pure=False) for c in chunks]
                 for fut in dask_completed(futures):
                     pairs = fut.result()
-                    for key, r in pairs if cache is not None else ():
-                        cache.store(key, r)
+                    if cache is not None:
+                        for key, r in pairs:
+                            cache.store(key, r)
                     record(pairs)
         elif workers == 1 or len(chunks) <= 1:
             for c in chunks:
