@@ -277,6 +277,18 @@ def test_a_failure_at_the_end_loses_nothing(tmp_path, capsys, monkeypatch):
     assert "3 points (0 computed, 3 from the cache)" in capsys.readouterr().out
 
 
+def test_no_cache_computes_again_and_still_keeps_every_point(tmp_path, capsys):
+    args = ["sweep", "--models", "f4", "--values", "0.1,0.5", "--cache", str(tmp_path / "c"), "--out",
+            str(tmp_path / "s.csv"), "--workers", "1", "--no-progress"]
+    assert main(args + ["--no-cache"]) == 0
+    assert "2 points (2 computed, 0 from the cache)" in capsys.readouterr().out
+    assert len(list((tmp_path / "c").glob("*.json"))) == 2
+    assert main(args + ["--no-cache"]) == 0
+    assert "2 points (2 computed, 0 from the cache)" in capsys.readouterr().out
+    assert main(args) == 0
+    assert "2 points (0 computed, 2 from the cache)" in capsys.readouterr().out
+
+
 def test_an_os_error_names_the_file_not_its_temporary(tmp_path, monkeypatch):
     target = tmp_path / "t.csv"
 
