@@ -13,7 +13,7 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from ..case import Case, rigid_tau_D  # rigid_tau_D: the shared no-lock-up rule uses it too
+from ..case import Case, rigid_tau_D  # noqa: F401  (rigid_tau_D lives with the Case: the no-lock-up rule uses it)
 
 
 @dataclass(frozen=True)
