@@ -2,10 +2,20 @@
 
 The shared home of every layer: the case parameters, the result types and the CLI.
 Engines live in boomdeploy.reduced (the memo's 3-DOF equations) and boomdeploy.models (Exudyn);
-boomdeploy.compare puts them side by side.
+boomdeploy.compare puts them side by side.  The result types (boomdeploy/result.py, numpy) are
+loaded on first use, so that the CLI answers ``--help`` and argument errors without numpy.
 """
 from .case import Case, ParameterError, SIBoom
-from .result import Caveat, Concern, Deployment, Errors, Failure, Histories, PostLock, Status
+
+_RESULT = ("Caveat", "Concern", "Deployment", "Errors", "Failure", "Histories", "PostLock", "Status")
 
 __all__ = ["Case", "SIBoom", "ParameterError", "Deployment", "Histories", "PostLock", "Status", "Failure",
            "Errors", "Caveat", "Concern"]
+
+
+def __getattr__(name: str):
+    if name in _RESULT:
+        from . import result
+
+        return getattr(result, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

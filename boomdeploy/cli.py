@@ -55,7 +55,7 @@ FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta"}
 
 
 def _parser() -> argparse.ArgumentParser:
-    from .reduced.solve import LEVELS
+    from .reduced.levels import LEVELS
 
     parser = _Parser(prog="boomdeploy", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -142,9 +142,9 @@ def _run(args) -> int:
 
 
 def _check_post_lock(periods):
-    from .result import check_periods
-
     if periods is not None:
+        from .result import check_periods
+
         check_periods("--post-lock", periods)
 
 
@@ -204,12 +204,12 @@ def _compare(args) -> int:
 
 
 def _grid(args) -> list[float]:
-    import numpy as np
-
     if args.values is not None:
         vals = [_grid_number("--values", v) for v in args.values.split(",") if v.strip()]
     else:
         flag = "--logspace" if args.logspace else "--linspace"
+        import numpy as np
+
         a, b, n = args.logspace or args.linspace
         a, b = _grid_number(flag, a), _grid_number(flag, b)
         if not (math.isfinite(a) and math.isfinite(b)):
@@ -230,9 +230,6 @@ def _grid(args) -> list[float]:
 def _sweep(args) -> int:
     from pathlib import Path
 
-    from .compare import sweep, write_table
-    from .compare.files import check_folder
-
     _check_post_lock(args.post_lock)
     _check_out(args.out)
     vals = _grid(args)
@@ -246,6 +243,9 @@ def _sweep(args) -> int:
         raise ParameterError("--workers: a Dask --scheduler runs on its own workers; give one of the two")
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    from .compare import sweep, write_table
+    from .compare.files import check_folder
+
     if args.param == "n_el":
         import dataclasses
 
@@ -282,11 +282,11 @@ def _sweep(args) -> int:
 
 
 def _reproduce(args) -> int:
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
     from .compare.files import check_folder
     from .compare.reproduce import FULL, QUICK, reproduce
 
-    if args.workers is not None and args.workers < 1:
-        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
     check_folder("--out", args.out)
     index = reproduce(args.out, QUICK if args.quick else FULL, workers=args.workers,
                       progress=not args.no_progress)

@@ -5,6 +5,8 @@
 
 ``compare_case`` runs one case on every engine and gives each engine's errors against the first
 (the reference); ``sweep`` runs many points with a cache, a process pool or a Dask cluster.
+The matching of histories (compare/match.py, scipy.interpolate) is loaded on first use, so a
+single run through an engine does not pay for it.
 """
 from __future__ import annotations
 
@@ -12,8 +14,9 @@ from ..case import Case
 from ..result import Deployment
 from .engines import Adapter, Engine, ExudynEngine, ReducedEngine, get_engine, safe_run
 from .files import write_table
-from .match import matched, pair_errors, resample
 from .sweep import SweepResult, sweep
+
+_MATCH = ("matched", "pair_errors", "resample")
 
 __all__ = ["Engine", "ReducedEngine", "ExudynEngine", "Adapter", "get_engine", "safe_run", "compare_case",
            "matched", "pair_errors", "resample", "sweep", "SweepResult", "write_table"]
@@ -21,5 +24,15 @@ __all__ = ["Engine", "ReducedEngine", "ExudynEngine", "Adapter", "get_engine", "
 
 def compare_case(case: Case, engines: list[Engine]) -> tuple[list[Deployment], list[dict]]:
     """Run ``case`` on every engine; error rows of each engine against the first one."""
+    from .match import pair_errors
+
     results = [safe_run(e, case) for e in engines]
     return results, [pair_errors(r, results[0]) for r in results[1:]]
+
+
+def __getattr__(name: str):
+    if name in _MATCH:
+        from . import match
+
+        return getattr(match, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -91,3 +91,39 @@ def test_sweep_and_compare_bad_input(args, flag, capsys):
     assert main(args) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and flag in err
+
+
+# ------------------------------------------------------------------ what the CLI imports
+# Checked in a fresh interpreter through sys.modules, not timed: bench/bench_cli_start.py prints
+# the start times.
+HEAVY = ("numba", "scipy", "sympy", "exudyn", "matplotlib", "numpy")
+
+
+def modules_after(*args) -> set[str]:
+    """The top-level and scipy modules loaded by ``boomdeploy ARGS`` in a new interpreter."""
+    code = ("import sys\nfrom boomdeploy.cli import main\n"
+            f"try:\n    main({list(args)!r})\nexcept SystemExit:\n    pass\n"
+            "print(' '.join(sorted(sys.modules)), file=sys.stderr)")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    return set(p.stderr.strip().splitlines()[-1].split())
+
+
+@pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["run", "--k", "-1"],
+                                  ["run", "--model", "bogus", "--k", "1"], ["sweep", "--values", "1", "--param", "m_T"],
+                                  ["reproduce", "--workers", "0"]], ids=" ".join)
+def test_help_and_argument_errors_import_no_numerics(args):
+    loaded = modules_after(*args)
+    assert not loaded & set(HEAVY), sorted(loaded & set(HEAVY))
+
+
+def test_run_f4_imports_only_what_it_uses():
+    loaded = modules_after("run", "--model", "f4", "--k", "1")
+    assert "numba" in loaded and "scipy.integrate" in loaded          # the compiled DOP853 and its tables
+    for unused in ("scipy.interpolate", "matplotlib", "exudyn", "sympy", "tqdm", "dask"):
+        assert unused not in loaded, unused
+
+
+def test_level_names_agree_with_the_generated_module():
+    from boomdeploy.reduced import _generated, levels
+
+    assert (levels.LEVELS, levels.PRINTED) == (_generated.LEVELS, _generated.PRINTED)
