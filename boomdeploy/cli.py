@@ -44,6 +44,11 @@ def _add_allow_expensive(p: argparse.ArgumentParser) -> None:
                    help="Exudyn: run even where the estimated cost (elements x steps) is far beyond the usual")
 
 
+def _add_quiet(p: argparse.ArgumentParser) -> None:
+    p.add_argument("-q", "--quiet", action="store_true",
+                   help="no progress display (otherwise on stderr: stage, runs done of all, time left)")
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with a one-line error (no usage block): scripts read the last line."""
 
@@ -101,14 +106,14 @@ def _parser() -> argparse.ArgumentParser:
                     help="compute every point again (the results still go to the cache)")
     sw.add_argument("--workers", type=int, help="local processes (default: all cores)")
     sw.add_argument("--scheduler", help="address of a Dask distributed scheduler to run on instead")
-    sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_quiet(sw)
     _add_allow_expensive(sw)
 
     rep = sub.add_parser("reproduce", help="regenerate the memo's figures 3-9, check its claims, and more")
     rep.add_argument("--out", default="out", help="output folder (default out/); its cache/ makes reruns cheap")
     rep.add_argument("--quick", action="store_true", help="coarse grids and meshes (minutes -> seconds)")
     rep.add_argument("--workers", type=int, help="local processes (default: all cores)")
-    rep.add_argument("--no-progress", action="store_true", help="no progress bars")
+    _add_quiet(rep)
     return parser
 
 
@@ -263,7 +268,7 @@ def _sweep(args) -> int:
         cases = [Case(**{**base, args.param: v}) for v in vals]
     check_folder("--cache", args.cache)
     result = sweep(engines, cases, cache_dir=args.cache, refresh=args.no_cache, workers=args.workers,
-                   scheduler=args.scheduler, progress=not args.no_progress)
+                   scheduler=args.scheduler, progress=not args.quiet)
     meta = {"sweep": {"param": args.param, "values": vals, "models": [e.key for e in engines], **{
         k: (v if v != math.inf else "inf") for k, v in base.items()}}}
     out = Path(args.out)
@@ -289,7 +294,7 @@ def _reproduce(args) -> int:
 
     check_folder("--out", args.out)
     index = reproduce(args.out, QUICK if args.quick else FULL, workers=args.workers,
-                      progress=not args.no_progress)
+                      progress=not args.quiet)
     print(f"wrote {index}")
     return 0
 

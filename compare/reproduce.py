@@ -29,6 +29,7 @@ from ..result import Concern, Failure
 from ..reduced import closed_form as cf
 from .engines import ExudynEngine, ReducedEngine
 from .files import atomic_write, write_table
+from .progress import Progress
 from .sweep import sweep
 from . import figures
 
@@ -75,10 +76,11 @@ class Run:
     out: Path
     plan: Plan
     workers: int | None = None
-    progress: bool = True
+    progress: Progress = field(default_factory=lambda: Progress(enabled=False))
     files: list = field(default_factory=list)
 
     def sweep(self, engines, cases):
+        """The rows of a cached sweep, counted in the current stage of the run's progress."""
         return sweep(engines, cases, cache_dir=self.out / "cache", workers=self.workers,
                      progress=self.progress).rows
 
@@ -332,24 +334,36 @@ def do_threshold_map(run: Run):
 # ------------------------------------------------------------------------------------- driver
 
 def reproduce(out: str | Path, plan: Plan = FULL, *, workers: int | None = None, progress: bool = True) -> Path:
-    """Regenerate everything into ``out``; returns the path of the index page."""
+    """Regenerate everything into ``out``; returns the path of the index page.  ``progress``: show
+    the stage being computed, its runs done of all and the time left on stderr (compare/progress.py)."""
     from .claims import claims, errata_consequences, one_mode_vs_full
 
     t0 = time.perf_counter()
-    run = Run(Path(out), plan, workers, progress)
+    run = Run(Path(out), plan, workers, Progress(stages=8, enabled=progress))
     run.out.mkdir(parents=True, exist_ok=True)
-    do_fig3(run)
-    do_fig4(run)
-    red, exu = deployment_data(run)
-    d56 = do_figs56(run, red, exu)
-    d7 = do_fig7(run)
-    d8 = do_fig8(run)
-    d9 = do_fig9(run)
-    maps = do_threshold_map(run)
-    rows = claims(run, d56, d7, d8, d9, maps, fragile_points(red, exu, run.plan.exudyn[-1]))
-    run.table(rows, "claims", "The memo's claims checked", {})
-    run.table(errata_consequences(), "errata_consequences", "Errata: numerical consequences (docs/errata.md)", {})
-    one_mode_vs_full(run)
+    stage = run.progress.stage
+    with run.progress:
+        stage("figs 3-4: frequencies and linear theta histories")
+        do_fig3(run)
+        do_fig4(run)
+        stage("figs 5-6: deployments of the 5 levels and the Exudyn meshes over k")
+        red, exu = deployment_data(run)
+        d56 = do_figs56(run, red, exu)
+        stage("fig 7: rigid deployment time over m_R")
+        d7 = do_fig7(run)
+        stage("fig 8: root damping (f4 and Exudyn histories)")
+        d8 = do_fig8(run)
+        stage("fig 9: peak root moment after lock-up")
+        d9 = do_fig9(run)
+        stage("threshold map: k* over (m_R, m_T) for f4, linear and Exudyn")
+        maps = do_threshold_map(run)
+        stage("claims report and errata consequences")
+        rows = claims(run, d56, d7, d8, d9, maps, fragile_points(red, exu, run.plan.exudyn[-1]))
+        run.table(rows, "claims", "The memo's claims checked", {})
+        run.table(errata_consequences(), "errata_consequences", "Errata: numerical consequences (docs/errata.md)",
+                  {})
+        stage("one mode against the full model")
+        one_mode_vs_full(run)
     elapsed = time.perf_counter() - t0
     index = run.out / "index.md"
     atomic_write(index, _index(run, rows, elapsed))

@@ -27,6 +27,7 @@ from ..case import Case, ParameterError
 from ..result import QUANTITIES
 from .cache import Cache
 from .engines import Engine, safe_run
+from .progress import Progress, counting
 
 
 @dataclass(frozen=True)
@@ -111,13 +112,15 @@ class SweepResult:
 
 
 def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathLike | None = None,
-          workers: int | None = None, scheduler: str | None = None, progress: bool = True,
+          workers: int | None = None, scheduler: str | None = None, progress: Progress | bool = True,
           chunk: int | None = None, refresh: bool = False) -> SweepResult:
     """Every engine on every case.  workers: processes of a local pool (default: all cores; 1
     runs in this process); scheduler: the address of a Dask distributed scheduler instead;
-    refresh: compute every point again (the cache is written, not read).  Before the first point:
-    each engine's optional ``check(case)`` (e.g. the Exudyn cost guard) and the cache folder's
-    writability, so a sweep that cannot finish does not start."""
+    refresh: compute every point again (the cache is written, not read); progress: a Progress
+    whose current stage counts these points (compare/progress.py), True for a display of this
+    sweep alone, False for none.  Before the first point: each engine's optional ``check(case)``
+    (e.g. the Exudyn cost guard) and the cache folder's writability, so a sweep that cannot
+    finish does not start."""
     points = [Point(e, c) for c in cases for e in engines]
     keys = [p.key for p in points]                 # a hash each: computed once
     unique = dict(zip(keys, points))
@@ -147,10 +150,8 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
             done[key] = r
         bar.update(len(pairs))
 
-    from tqdm.auto import tqdm       # here, not at import: notebooks that never show a bar stay quiet
-
-    with tqdm(total=len(points), initial=len(points) - len(todo), disable=not progress,
-              desc="sweep", unit="run") as bar:
+    with counting(progress, f"sweep of {', '.join(sorted({e.name for e in engines}))}", len(points),
+                  cached=len(points) - len(todo)) as bar:
         if scheduler is not None:
             from dask.distributed import Client, as_completed as dask_completed
 

@@ -63,7 +63,7 @@ def test_compare_prints_the_error_table(tmp_path, capsys):
 
 def test_sweep_writes_csv_and_failures_and_resumes(tmp_path, capsys):
     args = ["sweep", "--models", "f4,f1", "--logspace", "0.05", "2", "5", "--out", str(tmp_path / "s.csv"),
-            "--cache", str(tmp_path / "cache"), "--workers", "1", "--no-progress"]
+            "--cache", str(tmp_path / "cache"), "--workers", "1", "-q"]
     assert main(args) == 0
     assert "10 points (10 computed, 0 from the cache)" in capsys.readouterr().out
     assert main(args) == 0

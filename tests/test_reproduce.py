@@ -7,6 +7,7 @@ import pytest
 
 from boomdeploy import Case
 from boomdeploy.cli import main
+from boomdeploy.compare.reproduce import QUICK
 from boomdeploy.reduced import closed_form as cf
 from boomdeploy.reduced import deploy
 
@@ -25,7 +26,7 @@ def rows(path):
 @pytest.fixture(scope="module")
 def out(tmp_path_factory):
     d = tmp_path_factory.mktemp("reproduce")
-    assert main(["reproduce", "--quick", "--out", str(d), "--no-progress", "--workers", "2"]) == 0
+    assert main(["reproduce", "--quick", "--out", str(d), "-q", "--workers", "2"]) == 0
     return d
 
 
@@ -69,8 +70,13 @@ def test_rerun_reads_the_cache(out, capsys):
     import time
 
     t = time.perf_counter()
-    assert main(["reproduce", "--quick", "--out", str(out), "--no-progress", "--workers", "1"]) == 0
+    assert main(["reproduce", "--quick", "--out", str(out), "--workers", "1"]) == 0
     assert time.perf_counter() - t < 60
+    # the progress display, not on a terminal here: one plain line per stage, every sweep point cached
+    lines = capsys.readouterr().err.splitlines()
+    assert [line[:5] for line in lines] == [f"[{i}/8]" for i in range(1, 9)] and "\r" not in "".join(lines)
+    runs = re.search(r"figs 5-6.*: (\d+) runs \((\d+) cached\)", lines[1])
+    assert runs and runs[1] == runs[2] == str(len(QUICK.k_grid) * (5 + len(QUICK.exudyn)))
     row = rows(out / "threshold_map.csv")[0]
     assert not math.isnan(float(row["k_star_f4_deflection"])) and not math.isnan(float(row["k_star_f4_deploy_time"]))
 

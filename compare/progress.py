@@ -1,0 +1,134 @@
+"""Progress of long work: one display for a whole job, stage by stage.
+
+    progress = Progress(stages=3)
+    progress.stage("figs 5-6: deployments")    # ends the previous stage, starts this one
+    progress.expect(784, cached=196)           # this stage has 784 more points, 196 already done
+    progress.update(8)                         # 8 points computed
+    progress.finish()                          # ends the last stage
+
+A sweep given a Progress adds its points to the current stage (compare.sweep), so ``reproduce``,
+which runs many sweeps, shows one labelled line per stage instead of one bar per sweep.  The line
+says which stage runs, how many of its points are done of all, the time spent and the time left
+(from the rate of the points computed so far in the stage; cached points cost nothing).
+
+On a terminal the line is redrawn in place; elsewhere (a log file, CI, a notebook) plain lines
+are written: one when a stage ends and at most one every ``interval`` seconds while it runs.
+``enabled=False`` writes nothing (the CLI's ``-q``).
+"""
+from __future__ import annotations
+
+import contextlib
+import sys
+import time
+from dataclasses import dataclass, field
+from typing import Iterator, TextIO
+
+
+def _duration(seconds: float) -> str:
+    s = int(round(seconds))
+    return f"{s} s" if s < 60 else f"{s // 60} min {s % 60:02d} s"
+
+
+@dataclass
+class Progress:
+    """One display for a job of ``stages`` stages (0: not known) on ``stream`` (default stderr)."""
+
+    stages: int = 0
+    enabled: bool = True
+    stream: TextIO | None = None
+    interval: float = 10.0          # s between plain lines (not a terminal)
+    redraw: float = 0.2             # s between redraws on a terminal
+    _name: str | None = field(default=None, init=False)
+    _index: int = field(default=0, init=False)
+    _total: int = field(default=0, init=False)
+    _done: int = field(default=0, init=False)
+    _computed: int = field(default=0, init=False)
+    _t0: float = field(default=0.0, init=False)
+    _shown: float = field(default=0.0, init=False)
+
+    @property
+    def _out(self) -> TextIO:
+        return self.stream if self.stream is not None else sys.stderr
+
+    @property
+    def _tty(self) -> bool:
+        return bool(getattr(self._out, "isatty", lambda: False)())
+
+    def stage(self, name: str) -> None:
+        """End the current stage (if any) and start the next one, called ``name``."""
+        self.finish()
+        self._name, self._index = name, self._index + 1
+        self._total = self._done = self._computed = 0
+        self._t0 = self._shown = time.monotonic()
+        self._show(final=False, force=True)
+
+    def expect(self, total: int, cached: int = 0) -> None:
+        """The current stage has ``total`` more points, ``cached`` of them already done."""
+        self._total += total
+        self._done += cached
+        self._show(final=False, force=False)
+
+    def update(self, n: int = 1) -> None:
+        """``n`` more points of the current stage computed."""
+        self._done += n
+        self._computed += n
+        self._show(final=False, force=False)
+
+    def finish(self) -> None:
+        """End the current stage with its summary line."""
+        if self._name is not None:
+            self._show(final=True, force=True)
+            self._name = None
+
+    def line(self, final: bool) -> str:
+        """The text shown for the current stage."""
+        head = f"[{self._index}/{self.stages}]" if self.stages else f"[{self._index}]"
+        elapsed = time.monotonic() - self._t0
+        text = f"{head} {self._name}"
+        if final:
+            cached = self._done - self._computed
+            runs = f"{self._done} runs ({cached} cached), " if cached else f"{self._done} runs, "
+            return f"{text}: {runs if self._total else ''}done in {_duration(elapsed)}"
+        if not self._total:
+            return text
+        left = self._total - self._done
+        eta = f", ~{_duration(elapsed / self._computed * left)} left" if self._computed and left else ""
+        return f"{text}: {self._done}/{self._total} runs, {_duration(elapsed)}{eta}"
+
+    def _show(self, final: bool, force: bool) -> None:
+        if not self.enabled or self._name is None:
+            return
+        now = time.monotonic()
+        tty = self._tty
+        if not force and now - self._shown < (self.redraw if tty else self.interval):
+            return
+        self._shown = now
+        text = self.line(final)
+        if tty:
+            self._out.write(f"\r{text}\x1b[K" + ("\n" if final else ""))
+        elif final or self._total:
+            self._out.write(text + "\n")
+        self._out.flush()
+
+    def __enter__(self) -> Progress:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.finish()
+
+
+
+@contextlib.contextmanager
+def counting(progress: Progress | bool, name: str, total: int, cached: int = 0) -> Iterator[Progress]:
+    """The Progress that counts ``total`` points (``cached`` of them done): the caller's, in its
+    current stage; or for True (False), a display (none) of its own, one stage ``name`` ended on exit."""
+    own = not isinstance(progress, Progress)
+    bar = Progress(enabled=bool(progress)) if own else progress
+    if own:
+        bar.stage(name)
+    bar.expect(total, cached)
+    try:
+        yield bar
+    finally:
+        if own:
+            bar.finish()

@@ -1,0 +1,103 @@
+"""The progress display (compare/progress.py): stage, points done of all, time left; plain lines
+off a terminal, one redrawn line on it, nothing when disabled; a sweep counts into the caller's stage."""
+import io
+import re
+
+from boomdeploy import Case
+from boomdeploy.compare import Adapter, sweep
+from boomdeploy.compare.progress import Progress, counting
+from boomdeploy.reduced import deploy
+
+
+class Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def rigid(case):
+    return deploy(case, "rigid")
+
+
+def test_plain_lines_off_a_terminal():
+    out = io.StringIO()
+    p = Progress(stages=2, stream=out, interval=0.0)
+    p.stage("first")
+    p.expect(4, cached=1)
+    p.update(1)
+    p.update(2)
+    p.stage("second")          # no points: a line when it ends only
+    p.finish()
+    lines = out.getvalue().splitlines()
+    assert "\r" not in out.getvalue() and "\x1b" not in out.getvalue()
+    assert lines[0] == "[1/2] first: 1/4 runs, 0 s"                  # nothing computed yet: no estimate
+    assert re.fullmatch(r"\[1/2\] first: 2/4 runs, \d+ s, ~\d+ s left", lines[1])
+    assert lines[-2] == "[1/2] first: 4 runs (1 cached), done in 0 s"
+    assert lines[-1] == "[2/2] second: done in 0 s"
+
+
+def test_plain_lines_are_throttled():
+    out = io.StringIO()
+    p = Progress(stream=out, interval=3600.0)
+    p.stage("long")
+    p.expect(1000)
+    for _ in range(1000):
+        p.update()
+    p.finish()
+    assert out.getvalue().splitlines() == ["[1] long: 1000 runs, done in 0 s"]
+
+
+def test_one_line_redrawn_on_a_terminal():
+    out = Terminal()
+    p = Progress(stages=1, stream=out, redraw=0.0)
+    with p:
+        p.stage("fig")
+        p.expect(2)
+        p.update()
+        p.update()
+    text = out.getvalue()
+    assert text.count("\n") == 1 and text.endswith("\r[1/1] fig: 2 runs, done in 0 s\x1b[K\n")
+    assert "\r[1/1] fig: 1/2 runs, 0 s, ~0 s left\x1b[K" in text
+
+
+def test_disabled_writes_nothing():
+    out = io.StringIO()
+    p = Progress(enabled=False, stream=out, interval=0.0)
+    p.stage("x")
+    p.expect(3)
+    p.update(3)
+    p.finish()
+    assert out.getvalue() == ""
+
+
+def test_counting_uses_the_callers_stage_or_its_own():
+    out = io.StringIO()
+    p = Progress(stream=out, interval=3600.0)
+    p.stage("job")
+    with counting(p, "ignored", 3, cached=1) as bar:
+        assert bar is p
+        bar.update(2)
+    with counting(p, "ignored", 2) as bar:
+        bar.update(2)
+    p.finish()
+    assert out.getvalue().splitlines() == ["[1] job: 5 runs (1 cached), done in 0 s"]
+    with counting(False, "own", 1) as bar:
+        assert bar is not p and not bar.enabled
+
+
+def test_sweeps_count_into_one_stage(tmp_path, capsys):
+    cases = [Case(k) for k in (0.1, 1.0, 10.0)]
+    engine = Adapter("toy", rigid, "1")
+    p = Progress(stages=1)                                  # stderr, captured: not a terminal
+    p.stage("two sweeps")
+    first = sweep([engine], cases, cache_dir=tmp_path, workers=1, progress=p)
+    again = sweep([engine], cases + [Case(3.0)], cache_dir=tmp_path, workers=1, progress=p)
+    p.finish()
+    assert first.computed == 3 and again.computed == 1
+    last = capsys.readouterr().err.splitlines()[-1]
+    assert re.fullmatch(r"\[1/1\] two sweeps: 7 runs \(3 cached\), done in \d+ s", last), last
+
+
+def test_a_sweep_alone_shows_its_own_stage(capsys):
+    sweep([Adapter("toy", rigid, "1")], [Case(1.0)], workers=1)
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 1 and re.fullmatch(r"\[1\] sweep of toy: 1 runs, done in \d+ s", lines[0]), lines
