@@ -1,23 +1,36 @@
 # Two commands do all the set-up on a fresh machine:
 #   make run    the main job: boomdeploy reproduce into out/ (creates .venv on first use)
-#   make test   the test suite (creates .venv on first use); .ci/run calls exactly this
+#   make test   the test suite (creates .venv and installs Chromium on first use); .ci/run calls exactly this
+# and one for the documentation:
+#   make site   the documentation site into site/ (docs/build_site.py; open site/index.html)
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 
-.PHONY: run test clean
+.PHONY: run test site chromium clean
 
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test]"
+	$(BIN)/python -m pip install --quiet -e ".[test,docs]"
 	touch $@
+
+# Debian's Chromium for the site's browser test: installed when missing (CI runs as root), else nothing.
+chromium:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "installing Debian's chromium (the site's browser test)"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
+	  else echo "chromium is missing: run 'sudo apt-get install chromium' (the site's test needs it)" >&2; exit 1; fi; }
 
 run: $(BIN)/.installed
 	$(BIN)/boomdeploy reproduce --out out
 
-test: $(BIN)/.installed
+test: $(BIN)/.installed chromium
 	$(BIN)/python -m pytest
 
+site: $(BIN)/.installed chromium
+	$(BIN)/python docs/build_site.py --check
+
 clean:
-	rm -rf $(VENV) out
+	rm -rf $(VENV) out site build docs/gallery docs/notebooks
