@@ -146,12 +146,14 @@ def mathjax_dir() -> Path:
 
 @dataclass(frozen=True)
 class PageCheck:
-    """One page opened in the browser: HTTP status, the images on it and those that did not load."""
+    """One page opened in the browser: HTTP status, the images on it and those that did not load,
+    and the formulas MathJax typeset (None: the page has no MathJax)."""
 
     page: str
     status: int
     images: int
     broken: tuple
+    formulas: int | None
 
 
 @contextlib.contextmanager
@@ -182,6 +184,7 @@ _IMAGES = """() => Array.from(document.images).map(i => [i.currentSrc || i.src, 
 
 def check_in_browser(site: Path, screenshot: Path) -> list[PageCheck]:
     """Open every HTML page of ``site`` in headless Chromium; a screenshot of the front page."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
     from playwright.sync_api import sync_playwright
 
     pages = sorted(p.relative_to(site).as_posix() for p in site.rglob("*.html") if p.name != "404.html")
@@ -195,8 +198,13 @@ def check_in_browser(site: Path, screenshot: Path) -> list[PageCheck]:
         for rel in pages:
             response = page.goto(base + rel, wait_until="load")
             images = page.evaluate(_IMAGES)
+            formulas = None
+            if page.locator("script[src*='MathJax.js']").count():
+                with contextlib.suppress(PlaywrightTimeout):     # none typeset: formulas = 0
+                    page.wait_for_selector(".MathJax, .MathJax_Display", state="attached", timeout=20_000)
+                formulas = page.locator(".MathJax, .MathJax_Display").count()
             checks.append(PageCheck(rel, response.status if response else 0, len(images),
-                                    tuple(src for src, ok in images if not ok)))
+                                    tuple(src for src, ok in images if not ok), formulas))
             if rel == "index.html":
                 page.screenshot(path=str(screenshot), full_page=False)
         browser.close()
@@ -213,9 +221,10 @@ def main() -> int:
     print(f"site built: {site / 'index.html'}")
     if args.check:
         checks = check_in_browser(site, site / "screenshot.png")
-        bad = [c for c in checks if c.status != 200 or c.broken]
+        bad = [c for c in checks if c.status != 200 or c.broken or c.formulas == 0]
         for c in bad:
-            print(f"{c.page}: HTTP {c.status}, images not loaded: {', '.join(c.broken) or '-'}")
+            print(f"{c.page}: HTTP {c.status}, images not loaded: {', '.join(c.broken) or '-'}, "
+                  f"formulas typeset: {c.formulas}")
         print(f"{len(checks)} pages opened, {sum(c.images for c in checks)} images, {len(bad)} with problems; "
               f"screenshot: {site / 'screenshot.png'}")
         return 1 if bad else 0

@@ -24,10 +24,9 @@ def rows(path):
 
 
 @pytest.fixture(scope="module")
-def out(tmp_path_factory):
-    d = tmp_path_factory.mktemp("reproduce")
-    assert main(["reproduce", "--quick", "--out", str(d), "-q", "--workers", "2"]) == 0
-    return d
+def out(reproduce_quick):
+    """The session's `reproduce --quick -q --workers 2` run (tests/conftest.py; the site shows it)."""
+    return reproduce_quick
 
 
 def test_every_figure_and_table_is_written_and_linked(out):
