@@ -74,17 +74,20 @@ class Progress:
         self._computed += n
         self._show(final=False, force=False)
 
-    def finish(self) -> None:
-        """End the current stage with its summary line."""
+    def finish(self, stopped: bool = False) -> None:
+        """End the current stage with its summary line (``stopped``: by an error or Ctrl-C)."""
         if self._name is not None:
-            self._show(final=True, force=True)
+            self._show(final=True, force=True, stopped=stopped)
             self._name = None
 
-    def line(self, final: bool) -> str:
+    def line(self, final: bool, stopped: bool = False) -> str:
         """The text shown for the current stage."""
         head = f"[{self._index}/{self.stages}]" if self.stages else f"[{self._index}]"
         elapsed = time.monotonic() - self._t0
         text = f"{head} {self._name}"
+        if stopped:
+            runs = f"{self._done}/{self._total} runs, " if self._total else ""
+            return f"{text}: stopped after {runs}{_duration(elapsed)}"
         if final:
             cached = self._done - self._computed
             runs = f"{self._done} runs ({cached} cached), " if cached else f"{self._done} runs, "
@@ -95,7 +98,7 @@ class Progress:
         eta = f", ~{_duration(elapsed / self._computed * left)} left" if self._computed and left else ""
         return f"{text}: {self._done}/{self._total} runs, {_duration(elapsed)}{eta}"
 
-    def _show(self, final: bool, force: bool) -> None:
+    def _show(self, final: bool, force: bool, stopped: bool = False) -> None:
         if not self.enabled or self._name is None:
             return
         now = time.monotonic()
@@ -103,7 +106,7 @@ class Progress:
         if not force and now - self._shown < (self.redraw if tty else self.interval):
             return
         self._shown = now
-        text = self.line(final)
+        text = self.line(final, stopped)
         if tty:
             self._out.write(f"\r{text}\x1b[K" + ("\n" if final else ""))
         elif final or self._total:
@@ -113,9 +116,8 @@ class Progress:
     def __enter__(self) -> Progress:
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.finish()
-
+    def __exit__(self, exc_type, *exc) -> None:
+        self.finish(stopped=exc_type is not None)
 
 
 @contextlib.contextmanager
@@ -127,8 +129,8 @@ def counting(progress: Progress | bool, name: str, total: int, cached: int = 0) 
     if own:
         bar.stage(name)
     bar.expect(total, cached)
-    try:
+    if not own:
         yield bar
-    finally:
-        if own:
-            bar.finish()
+        return
+    with bar:
+        yield bar

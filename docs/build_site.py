@@ -1,7 +1,7 @@
 """Build the documentation site into site/ (MkDocs, strict), and check it in headless Chromium.
 
-    .venv/bin/python docs/build_site.py            # what `make site` runs
-    .venv/bin/python docs/build_site.py --check    # and open every page in Chromium, screenshot
+    .venv/bin/python docs/build_site.py            # build only
+    .venv/bin/python docs/build_site.py --check    # and open every page in Chromium (`make site`)
 
 The site is docs/*.md plus generated parts (git-ignored), made or staged before MkDocs runs:
 
@@ -9,8 +9,8 @@ The site is docs/*.md plus generated parts (git-ignored), made or staged before 
   build/gallery/ (its cache makes a rebuild cheap) unless ``--gallery DIR`` names a finished run;
 - docs/notebooks/: the teaching notebooks (notebooks/*.py, jupytext percent scripts), executed,
   as .ipynb files that mkdocs-jupyter renders;
-- site/mathjax/: MathJax for the notebooks' formulas (from jupyter-server-mathjax), so that no
-  page needs the network;
+- site/mathjax/: MathJax for the notebooks' formulas (from jupyter-server-mathjax), copied in
+  after the build, so that no page needs the network;
 - build/api-src/boomdeploy/: a tree of links that puts reduced/, models/ and compare/ where their
   import names say (boomdeploy.reduced, ...), for mkdocstrings' static reading of the source.
 

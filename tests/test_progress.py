@@ -101,3 +101,16 @@ def test_a_sweep_alone_shows_its_own_stage(capsys):
     sweep([Adapter("toy", rigid, "1")], [Case(1.0)], workers=1)
     lines = capsys.readouterr().err.splitlines()
     assert len(lines) == 1 and re.fullmatch(r"\[1\] sweep of toy: 1 runs, done in \d+ s", lines[0]), lines
+
+
+def test_a_stage_stopped_by_an_error_says_so():
+    out = io.StringIO()
+    try:
+        with Progress(stages=2, stream=out, interval=3600.0) as p:
+            p.stage("long")
+            p.expect(10)
+            p.update(4)
+            raise KeyboardInterrupt
+    except KeyboardInterrupt:
+        pass
+    assert out.getvalue().splitlines() == ["[1/2] long: stopped after 4/10 runs, 0 s"]
