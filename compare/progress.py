@@ -18,6 +18,7 @@ are written: one when a stage ends and at most one every ``interval`` seconds wh
 from __future__ import annotations
 
 import contextlib
+import shutil
 import sys
 import time
 from dataclasses import dataclass, field
@@ -107,7 +108,8 @@ class Progress:
             return
         self._shown = now
         text = self.line(final, stopped)
-        if tty:
+        if tty:     # one line, cut to the terminal's width: a wrapped line cannot be redrawn with \r
+            text = text[:shutil.get_terminal_size().columns - 1]
             self._out.write(f"\r{text}\x1b[K" + ("\n" if final else ""))
         elif final or self._total:
             self._out.write(text + "\n")

@@ -46,7 +46,8 @@ def test_plain_lines_are_throttled():
     assert out.getvalue().splitlines() == ["[1] long: 1000 runs, done in 0 s"]
 
 
-def test_one_line_redrawn_on_a_terminal():
+def test_one_line_redrawn_on_a_terminal(monkeypatch):
+    monkeypatch.setenv("COLUMNS", "200")
     out = Terminal()
     p = Progress(stages=1, stream=out, redraw=0.0)
     with p:
@@ -114,3 +115,13 @@ def test_a_stage_stopped_by_an_error_says_so():
     except KeyboardInterrupt:
         pass
     assert out.getvalue().splitlines() == ["[1/2] long: stopped after 4/10 runs, 0 s"]
+
+
+def test_a_terminal_line_is_cut_to_its_width(monkeypatch):
+    monkeypatch.setenv("COLUMNS", "30")
+    out = Terminal()
+    with Progress(stream=out, redraw=0.0) as p:
+        p.stage("a stage with a long name that would wrap")
+        p.expect(5)
+        p.update()
+    assert all(len(part.replace("\x1b[K", "")) <= 29 for part in out.getvalue().replace("\n", "").split("\r"))
