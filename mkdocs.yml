@@ -58,6 +58,7 @@ nav:
   - The Exudyn model: models.md
   - Plugging in an engine: engines.md
   - Performance: performance.md
+  - Reliability: reliability.md
   - Notebooks:
       - notebooks.md
       - 01 · Parameters: notebooks/01_parameters.ipynb
