@@ -45,7 +45,8 @@ def _add_allow_expensive(p: argparse.ArgumentParser) -> None:
 
 
 def _add_quiet(p: argparse.ArgumentParser) -> None:
-    p.add_argument("-q", "--quiet", action="store_true",
+    # --no-progress: the earlier spelling, kept so that scripts written for it still run
+    p.add_argument("-q", "--quiet", "--no-progress", dest="quiet", action="store_true",
                    help="no progress display (otherwise on stderr: stage, runs done of all, time left)")
 
 
@@ -188,13 +189,13 @@ def _engines(text: str, post_lock, allow_expensive: bool = False):
 
 
 def _compare(args) -> int:
+    _check_post_lock(args.post_lock)
+    case = Case(**_given(args))         # the arguments first, then the file system (it loads compare/)
+    if args.out:
+        _check_out(args.out)
     from .compare import compare_case, write_table
     from .compare.files import markdown_text
 
-    _check_post_lock(args.post_lock)
-    if args.out:
-        _check_out(args.out)
-    case = Case(**_given(args))
     engines = _engines(args.models, args.post_lock, args.allow_expensive)
     if len(engines) < 2:
         raise ParameterError("--models needs at least two models to compare")
@@ -236,7 +237,6 @@ def _sweep(args) -> int:
     from pathlib import Path
 
     _check_post_lock(args.post_lock)
-    _check_out(args.out)
     vals = _grid(args)
     base = _given(args)
     if args.param in base:
@@ -248,6 +248,7 @@ def _sweep(args) -> int:
         raise ParameterError("--workers: a Dask --scheduler runs on its own workers; give one of the two")
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    _check_out(args.out)                # the arguments first, then the file system (it loads compare/)
     from .compare import sweep, write_table
     from .compare.files import check_folder
 
