@@ -14,6 +14,7 @@ import numpy as np
 from numba import njit
 from scipy.integrate import DOP853 as _M
 
+from . import ritz_equations
 from ._generated import accel
 
 # scipy's published DOP853 tables; K[12] = f(y_new) is evaluated directly, so A's row 12 is unused
@@ -61,9 +62,23 @@ def _solve3(e, out):
 
 @njit(cache=True)
 def _f(sid, y, p, out):
+    """y' for system sid: a generated level (sid >= 0, p = k, zeta, m_T, m_R) or the ritz level
+    (sid = ritz_equations.RITZ, p packed by ritz_equations.pack)."""
+    if sid == ritz_equations.RITZ:
+        ritz_equations.accel(y, p, out)
+        return
     e = accel(sid, y, p[0], p[1], p[2], p[3])
     out[0], out[1], out[2] = y[3], y[4], y[5]
     _solve3(e, out)
+
+
+@njit(cache=True)
+def _too_large(y, w_max):
+    """A deflection coordinate (w, or a modal amplitude: y[2 .. n/2 - 1]) beyond w_max."""
+    for i in range(2, y.size // 2):
+        if abs(y[i]) > w_max:
+            return True
+    return False
 
 
 @njit(cache=True)
@@ -208,27 +223,28 @@ def _locate(sid, p, t, y, f0, h, K, y_out):
 
 
 @njit(cache=True)
-def deploy_compiled(sid, p, rtol, atol, tau_max, w_max, max_steps):
-    """Integrate from rest to the lock-up event.
+def deploy_compiled(sid, p, y0, t0, rtol, atol, tau_max, w_max, max_steps, detect_lock=True):
+    """Integrate from state y0 at t0 (rest: zeros at 0) to the lock-up event theta = pi/2, or
+    (detect_lock False: the post-lock-up phase) to tau_max.
 
     Returns (status, ts, ys, Fs, n_rhs): accepted step points (the last is the event or the
     point where integration stopped), the states there, and each step's dense-output terms.
     """
-    n = 6
+    n = y0.size
     cap = 256
     ts = np.empty(cap)
     ys = np.empty((cap, n))
     Fs = np.zeros((cap, _NP, n))
-    y = np.zeros(n)
+    y = y0.copy()
     f0 = np.empty(n)
     _f(sid, y, p, f0)
-    t = 0.0
+    t = t0
     ts[0] = t
     ys[0] = y
     m = 1
     K = np.empty((_NX, n))
     y_new = np.empty(n)
-    h = _initial_step(sid, p, y, f0, rtol, atol, tau_max)
+    h = _initial_step(sid, p, y, f0, rtol, atol, tau_max - t0)
     n_rhs = 2
     status = NO_LOCKUP
     for _ in range(max_steps):
@@ -265,7 +281,7 @@ def deploy_compiled(sid, p, rtol, atol, tau_max, w_max, max_steps):
         F = Fs[m - 1]
         _dense(sid, p, y, y_new, h, K, F)
         n_rhs += _NX - _NS - 1
-        x_hit = _first_crossing(y, y_new, F)
+        x_hit = _first_crossing(y, y_new, F) if detect_lock else 0.0
         if x_hit > 0.0:
             h_hit, iters, found = _locate(sid, p, t, y, f0, h * x_hit, K, y_new)
             n_rhs += iters * (_NS - 1)
@@ -286,7 +302,7 @@ def deploy_compiled(sid, p, rtol, atol, tau_max, w_max, max_steps):
         m += 1
         if status == LOCKED:
             break
-        if abs(y[2]) > w_max:
+        if _too_large(y, w_max):
             status = BLOW_UP
             break
         if t >= tau_max:

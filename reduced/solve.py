@@ -106,7 +106,8 @@ def rhs(level: str, case: Case):
 
 _REASON = {
     NO_LOCKUP: "theta stayed below pi/2 up to tau_max = {tau_max:g}",
-    BLOW_UP: "|w/L| exceeded {w_max:g} at tau = {t:.6g} before lock-up (unbounded growth)",
+    BLOW_UP: "a deflection coordinate (|w/L| or a mode amplitude) exceeded {w_max:g} at tau = {t:.6g} "
+             "before lock-up (unbounded growth)",
     STEP_UNDERFLOW: "the solver broke down at tau = {t:.6g} with w/L = {w:.3g}, theta' = {td:.3g} "
                     "(step size underflow: finite-time blow-up)",
     TOO_MANY_STEPS: "the solver took more than max_steps = {max_steps} steps (stopped at tau = {t:.6g})",
@@ -118,39 +119,53 @@ def deploy(case: Case, level: str = "f4", tol: Tolerances = Tolerances()) -> Dep
     """Deployment from rest to lock-up for one level of the memo's equations."""
     sid = SYSTEM_ID[(check_level(level), case.fixed_hub)]
     p = np.array([case.k, case.zeta, case.m_T, 0.0 if case.fixed_hub else case.m_R])
+    return integrate_deployment(case, level, sid, p, 6, tol, lambda y: y[:3],
+                                warn=lambda t, y: _momentum_warning(case, level, t, y))
+
+
+def integrate_deployment(case: Case, model: str, sid: int, p: np.ndarray, n: int, tol: Tolerances,
+                         observe, info: dict | None = None, warn=None) -> Deployment:
+    """Run system ``sid`` (parameters p, n states, (theta, v, deflections, rates)) from rest to
+    lock-up and turn the outcome into a Deployment, once for every reduced level.
+
+    ``observe(y)`` maps states (n, ...) to (theta, v/L, w/L); ``info`` is the level's own record;
+    ``warn(t, y)`` its caveats at the last state."""
     tau_max = tol.limit(case)
     try:
-        status, ts, ys, Fs, n_rhs = deploy_compiled(sid, p, tol.rtol, tol.atol, tau_max, tol.w_max,
-                                                    tol.max_steps)
+        status, ts, ys, Fs, n_rhs = deploy_compiled(sid, p, np.zeros(n), 0.0, tol.rtol, tol.atol, tau_max,
+                                                    tol.w_max, tol.max_steps)
     except ZeroDivisionError:
-        return Deployment(case, level, Status.FAILED, "the mass matrix became singular (a zero pivot)",
+        return Deployment(case, model, Status.FAILED, "the mass matrix became singular (a zero pivot)",
                           failure=Failure.SINGULAR)
     t, y = float(ts[-1]), ys[-1]
-    hist = _histories(ts, ys, Fs, tol.dtau_out)
-    warnings = _momentum_warning(case, level, t, y)
+    theta, v, w = (float(x) for x in observe(y))
+    theta_dot = float(y[n // 2])
+    hist = _histories(ts, ys, Fs, tol.dtau_out, observe)
+    warnings = warn(t, y) if warn else ()
+    info = dict(info or {})
     if status != LOCKED:
-        reason = _REASON[status].format(t=t, w=y[2], td=y[3], **{**dataclasses.asdict(tol), "tau_max": tau_max})
+        reason = _REASON[status].format(t=t, w=w, td=theta_dot, **{**dataclasses.asdict(tol), "tau_max": tau_max})
         if status == NO_LOCKUP:
-            return Deployment(case, level, Status.NO_LOCKUP, reason, histories=hist, warnings=warnings)
+            return Deployment(case, model, Status.NO_LOCKUP, reason, histories=hist, warnings=warnings, info=info)
         failure = Failure.SOLVER if status == TOO_MANY_STEPS else Failure.BLOW_UP
-        return Deployment(case, level, Status.FAILED, reason, histories=hist, failure=failure,
-                          warnings=warnings)
+        return Deployment(case, model, Status.FAILED, reason, histories=hist, failure=failure,
+                          warnings=warnings, info=info)
     try:
-        check_lock_rate(float(y[3]), 1e3 * tol.atol)
+        check_lock_rate(theta_dot, 1e3 * tol.atol)
     except RunFailure as err:
-        return Deployment(case, level, Status.FAILED, err.reason, histories=hist, failure=err.failure)
+        return Deployment(case, model, Status.FAILED, err.reason, histories=hist, failure=err.failure, info=info)
     fragile = fragile_passage(hist)
-    return Deployment(case, level, Status.LOCKED, "theta reached pi/2", tau_D=t, w_lock=float(y[2]),
-                      theta_dot_lock=float(y[3]), v_lock=float(y[1]), histories=hist,
+    return Deployment(case, model, Status.LOCKED, "theta reached pi/2", tau_D=t, w_lock=w,
+                      theta_dot_lock=theta_dot, v_lock=v, histories=hist,
                       warnings=warnings + ((fragile,) if fragile else ()),
-                      info={"state_lock": [float(x) for x in y], "rtol": tol.rtol, "atol": tol.atol,
+                      info={**info, "state_lock": [float(x) for x in y], "rtol": tol.rtol, "atol": tol.atol,
                             "n_steps": int(len(ts) - 1), "n_rhs": int(n_rhs), "tau_max": tau_max})
 
 
-def _histories(ts, ys, Fs, dtau):
+def _histories(ts, ys, Fs, dtau, observe):
     """The histories on a uniform tau grid to the last point, from the integrator's 7th-order
     continuous extension (as accurate as the steps themselves)."""
     n = max(2, int(math.ceil(ts[-1] / dtau)) + 1)
     tau = np.linspace(0.0, ts[-1], n)
-    y = dense(ts, ys, Fs, tau)
-    return Histories(tau=tau, theta=y[0], v=y[1], w=y[2])
+    theta, v, w = observe(dense(ts, ys, Fs, tau))
+    return Histories(tau=tau, theta=theta, v=v, w=w)

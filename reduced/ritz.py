@@ -1,0 +1,145 @@
+"""The ``ritz`` level: deployment, lock-up, latch and post-lock-up vibration of the N-mode boom.
+
+Equations: reduced/ritz_equations.py (the angle field in N clamped-free modes, exact kinematics;
+why, there).  Deployment from rest to theta = pi/2 with the one compiled DOP853 of
+reduced/integrate.py, whose in-step crossing search locates lock-up to round-off, as for every
+level.  Lock-up: a perfectly plastic latch, as the Exudyn model's (models/run.py latch()):
+
+    x'+ = x' - M^-1 G^T (G M^-1 G^T)^-1 G x',      G = e_theta (the root's relative rotation)
+
+so theta' = 0 afterwards and the momentum u^T M x' of every motion u the lock allows (G u = 0:
+the hub's translation, the modes) is kept.  Post-lock-up: the *same* N-mode model with theta held
+at pi/2 (modes consistent with the deployment's, nonlinear terms kept), integrated over the
+window; M_R(tau) = -phi_s(0, tau) over EI/L and its peak.  The memo's damper acts on the root's
+rotation, which is locked, so the post-lock-up motion is undamped, as in eq 14.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from scipy.linalg import eigh
+from scipy.optimize import minimize_scalar
+
+from ..case import Case, ParameterError
+from ..result import Deployment, PostLock, Status, check_periods
+from . import ritz_equations as R
+from .integrate import NO_LOCKUP, dense, deploy_compiled
+from .solve import Tolerances, integrate_deployment
+
+__all__ = ["deploy", "DEFAULT_MODES", "TOLERANCES", "check_modes"]
+
+DEFAULT_MODES = 4
+"""N when none is given.  Measured (bench/convergence_ritz.py, docs/ritz.md): with 2 % damping,
+m_T = 1, fixed hub and k <= 10, N = 4 is within 2e-4 of N = 16 in tau_D and 5e-4 in w_lock, and
+within the Exudyn reference's error bar + 1e-3; N = 2 is off by up to 2e-3."""
+
+TOLERANCES = Tolerances(rtol=1e-7, atol=1e-9)
+"""Integration tolerances of this level.  Against rtol 1e-10 (N = 4, k = 1): tau_D moves by 3e-12
+(zeta = 0.02) and 3e-8 (zeta = 0, where the release excites every mode), w_lock by 1.3e-10 and
+3e-8, far below the truncation error in N, in 45 % of the steps (the step is set by resolving the
+highest mode's vibration, ~10 steps per period)."""
+
+_PEAK_POINTS = 16    # samples of M_R per post-lock-up step for the peak search (then refined)
+
+
+def check_modes(modes) -> int:
+    """N as an integer >= 1 (None: DEFAULT_MODES), or a ParameterError naming ``modes``."""
+    if modes is None:
+        return DEFAULT_MODES
+    if isinstance(modes, bool) or not isinstance(modes, (int, np.integer)) or modes < 1:
+        raise ParameterError(f"modes must be an integer >= 1, got {modes!r}")
+    return int(modes)
+
+
+def name(modes=None) -> str:
+    """The model name in results and tables: ``ritz`` at the default N, else ``ritz:modes=N``."""
+    return "ritz" if modes is None else f"ritz:modes={check_modes(modes)}"
+
+
+def deploy(case: Case, modes: int | None = None, *, post_lock_periods: float | None = None,
+           tol: Tolerances = TOLERANCES, n_quad: int | None = None) -> Deployment:
+    """Deploy ``case`` with the N-mode geometrically exact boom (N = ``modes``, default
+    DEFAULT_MODES); with ``post_lock_periods`` also the post-lock-up root moment over that many
+    periods of the locked N-mode boom's first flexible mode.  ``n_quad``: Gauss points along the
+    boom (default ritz_equations.n_quad(N))."""
+    model = name(modes)
+    N = check_modes(modes)
+    if post_lock_periods is not None:
+        check_periods("post_lock_periods", post_lock_periods)
+    b = R.basis(case.m_T, N, n_quad)
+    p = R.pack(case, b)
+    result = integrate_deployment(case, model, R.RITZ, p, 2 * (N + 2), tol, lambda y: R.outputs(y, b),
+                                  info={"modes": N, "n_quad": len(b.s)})
+    if post_lock_periods is None or not result.locked:
+        return result
+    y = np.array(result.info["state_lock"])
+    pl = post_lock(case, b, y, result.tau_D, post_lock_periods, tol)
+    if isinstance(pl, str):
+        return dataclasses.replace(result, status=Status.FAILED, reason=f"post-lock-up: {pl}")
+    return dataclasses.replace(result, post_lock=pl)
+
+
+def latch(case: Case, b: R.Basis, y: np.ndarray) -> tuple[np.ndarray, float]:
+    """The state just after the plastic latch, and the kinetic energy it takes (over kbar)."""
+    nd = b.n_modes + 2
+    M = R.mass_matrix(y, R.pack(case, b))
+    free = [i for i in range(nd) if not (i == 1 and case.fixed_hub)]   # a fixed hub: no v
+    Mf = M[np.ix_(free, free)]
+    xd = y[nd:][free]
+    G = np.zeros((1, len(free)))
+    G[0, 0] = 1.0
+    MiGt = np.linalg.solve(Mf, G.T)
+    dv = MiGt @ np.linalg.solve(G @ MiGt, G @ xd)
+    out = y.copy()
+    out[nd + np.array(free)] = xd - dv
+    out[nd] = 0.0                                     # exactly, not to round-off
+    return out, 0.5 * float(dv @ Mf @ dv)
+
+
+def locked_frequency(case: Case, b: R.Basis) -> float:
+    """First flexible frequency (per tau) of the locked N-mode boom, straight along +x at rest
+    (linearised), the unit of the post-lock-up window as in every engine."""
+    nd = b.n_modes + 2
+    y = np.zeros(2 * nd)
+    y[0] = math.pi / 2
+    M = R.mass_matrix(y, R.pack(case, b))
+    keep = list(range(2 if case.fixed_hub else 1, nd))        # v (a free hub) and the modes
+    K = np.zeros((nd, nd))
+    K[2:, 2:] = b.K / case.k
+    om2 = eigh(K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], eigvals_only=True)
+    om = np.sqrt(np.clip(om2, 0.0, None))
+    return float(om[om > 1e-8 * om.max()][0])
+
+
+def post_lock(case: Case, b: R.Basis, y_lock: np.ndarray, tau_D: float, periods: float,
+              tol: Tolerances, n_points: int = 2001) -> PostLock | str:
+    """Latch, then the locked N-mode boom over ``periods`` first-mode periods: PostLock, or a reason."""
+    y0, e_lost = latch(case, b, y_lock)
+    omega_1 = locked_frequency(case, b)
+    window = periods * 2.0 * math.pi / omega_1
+    p = R.pack(case, b, locked=True)
+    nd = b.n_modes + 2
+    try:
+        status, ts, ys, Fs, n_rhs = deploy_compiled(R.RITZ, p, y0, tau_D, tol.rtol, tol.atol, tau_D + window,
+                                                    tol.w_max, tol.max_steps, False)
+    except ZeroDivisionError:
+        return "the mass matrix became singular"
+    if status != NO_LOCKUP or ts[-1] < tau_D + window * (1 - 1e-12):
+        return f"the locked boom's integration stopped at tau = {ts[-1]:.6g} (status {status})"
+    moment = lambda tau: R.root_moment(dense(ts, ys, Fs, np.atleast_1d(tau))[2:nd], b)   # noqa: E731
+    tau = tau_D + np.linspace(0.0, window, n_points)
+    # every step resolves the highest mode kept: _PEAK_POINTS samples per step, then the best one
+    # polished by a bounded search on the continuous extension
+    x = np.linspace(0.0, 1.0, _PEAK_POINTS + 1)[:-1]
+    fine = np.append((ts[:-1, None] + x[None, :] * np.diff(ts)[:, None]).ravel(), ts[-1])
+    m = np.abs(moment(fine))
+    j = int(np.argmax(m))
+    lo, hi = fine[max(j - 1, 0)], fine[min(j + 1, len(fine) - 1)]
+    r = minimize_scalar(lambda t: -abs(float(moment(t)[0])), bounds=(lo, hi), method="bounded",
+                        options={"xatol": 1e-12 * max(1.0, hi)})
+    peak, t_peak = (float(-r.fun), float(r.x)) if -r.fun > m[j] else (float(m[j]), float(fine[j]))
+    info = {"modes": b.n_modes, "omega_1": omega_1, "periods": periods, "tau_peak": t_peak,
+            "latch_energy_lost": e_lost, "n_steps": int(len(ts) - 1), "n_rhs": int(n_rhs)}
+    return PostLock(tau=tau, M_R=moment(tau), M_R_peak=peak, window=window, info=info)
