@@ -51,17 +51,20 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"boomdeploy: error: {message}\n")
 
 
-FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta"}
+FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta", "modes": "--modes"}
 
 
 def _parser() -> argparse.ArgumentParser:
-    from .reduced.solve import LEVELS
+    from .reduced.levels import REGISTRY
 
+    levels = tuple(lv.name for lv in REGISTRY if not lv.printed)
     parser = _Parser(prog="boomdeploy", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = sub.add_parser("run", help="deploy one case on one model and print the result")
-    run.add_argument("--model", choices=LEVELS + ("exudyn",), default="f4",
-                     help="reduced level of the memo or the Exudyn model (default f4)")
+    run.add_argument("--model", choices=levels + ("exudyn",), default="f4",
+                     help="reduced level (the memo's, or ritz) or the Exudyn model (default f4)")
+    run.add_argument("--modes", type=int, help="ritz: number of modes N (default: the level's, "
+                     "chosen for its stated accuracy, docs/ritz.md)")
     _add_case_arguments(run)
     run.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS",
                      help="also solve the post-lock-up vibration for this many periods of its first mode")
@@ -79,14 +82,15 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="print one JSON object")
 
     cmp_ = sub.add_parser("compare", help="one case on several models: the error table against the first")
-    cmp_.add_argument("--models", default="f4,linear", help="comma-separated: levels, exudyn[:n_el=N:dtau=D]")
+    cmp_.add_argument("--models", default="f4,linear", help="comma-separated: levels, ritz[:modes=N], exudyn[:n_el=N:dtau=D]")
     _add_case_arguments(cmp_)
     cmp_.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS")
     cmp_.add_argument("--out", help="also write the table to this .csv or .md file")
     _add_allow_expensive(cmp_)
 
     sw = sub.add_parser("sweep", help="models over a range of one parameter; writes a CSV")
-    sw.add_argument("--models", default="f4", help="comma-separated: levels, exudyn[:n_el=N:dtau=D]")
+    sw.add_argument("--models", default="f4", help="comma-separated: levels, ritz[:modes=N], "
+                    "exudyn[:n_el=N:dtau=D]")
     sw.add_argument("--param", choices=("k", "m_T", "m_R", "zeta", "n_el"), default="k")
     grid = sw.add_mutually_exclusive_group(required=True)
     grid.add_argument("--values", help="comma-separated values of the parameter")
@@ -121,6 +125,8 @@ def _run(args) -> int:
     _check_post_lock(args.post_lock)
     from .compare.engines import ExudynEngine, ReducedEngine
 
+    if args.modes is not None and args.model != "ritz":
+        raise ParameterError(f"--modes applies to --model ritz only, not to {args.model!r}")
     if args.model == "exudyn":
         tol = {name: getattr(args, name) for name in ("tol_tau_D", "tol_w_lock") if getattr(args, name) is not None}
         engine = ExudynEngine(args.n_el, args.dtau, args.post_lock, tau_max=args.tau_max,
@@ -132,7 +138,7 @@ def _run(args) -> int:
         if given:
             raise ParameterError(f"{', '.join(given)}: only for --model exudyn, not the reduced level "
                                  f"{args.model!r}")
-        engine = ReducedEngine(args.model, args.post_lock, tau_max=args.tau_max)
+        engine = ReducedEngine(args.model, args.post_lock, tau_max=args.tau_max, modes=args.modes)
     summary = engine(case).summary()
     if args.json:
         print(json.dumps(summary, indent=2))

@@ -13,6 +13,7 @@ process pools and Dask workers.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass, field
 from typing import Callable, Protocol
@@ -37,32 +38,38 @@ def _key(name: str, options: dict, version: str | None) -> str:
 
 @dataclass(frozen=True)
 class ReducedEngine:
-    """One level of the memo's reduced equations (boomdeploy.reduced)."""
+    """One reduced level (boomdeploy.reduced; reduced/levels.py lists them); ``modes``: N of the
+    ritz level (None: its default)."""
 
     level: str = "f4"
     post_lock_periods: float | None = None
     tau_max: float | None = None
+    modes: int | None = None
 
     def __post_init__(self):
         from ..reduced import check_level
+        from ..reduced.levels import check_modes
 
         check_level(self.level)
+        check_modes(self.level, self.modes)
 
     @property
     def name(self) -> str:
-        return self.level
+        return self.level if self.modes is None else f"{self.level}:modes={self.modes}"
 
     @property
     def key(self) -> str:
         v = stamp()
-        return _key(self.name, {"post_lock_periods": self.post_lock_periods, "tau_max": self.tau_max},
-                    f"{v['boomdeploy']}+{v['source']}+numba{v['numba']}")
+        options = {"post_lock_periods": self.post_lock_periods, "tau_max": self.tau_max}
+        if self.modes is not None:
+            options["modes"] = self.modes
+        return _key(self.name, options, f"{v['boomdeploy']}+{v['source']}+numba{v['numba']}")
 
     def __call__(self, case: Case) -> Deployment:
-        from ..reduced import Tolerances, deploy
+        from ..reduced import default_tolerances, deploy
 
-        return deploy(case, self.level, post_lock_periods=self.post_lock_periods,
-                      tol=Tolerances(tau_max=self.tau_max))
+        return deploy(case, self.level, post_lock_periods=self.post_lock_periods, modes=self.modes,
+                      tol=dataclasses.replace(default_tolerances(self.level), tau_max=self.tau_max))
 
 
 @dataclass(frozen=True)
@@ -142,9 +149,9 @@ def _option(text: str):
 
 
 def get_engine(spec: str, *, post_lock_periods: float | None = None) -> Engine:
-    """An engine from a CLI word: a level name ("f4", "rigid", ...) or "exudyn[:n_el=32:dtau=5e-4]"
-    (options: the fields of ExudynEngine)."""
-    from ..reduced import LEVELS, PRINTED
+    """An engine from a CLI word: a level name ("f4", "rigid", "ritz[:modes=8]", ...) or
+    "exudyn[:n_el=32:dtau=5e-4]" (options: the fields of ExudynEngine)."""
+    from ..reduced.levels import BY_NAME, NAMES
 
     name, *opts = spec.strip().split(":")
     options = {}
@@ -153,17 +160,21 @@ def get_engine(spec: str, *, post_lock_periods: float | None = None) -> Engine:
         if not sep:
             raise ParameterError(f"engine option must be name=value, got {item!r} in {spec!r}")
         options[k.strip()] = _option(v.strip())
-    if name in LEVELS + PRINTED:
-        if options:
-            raise ParameterError(f"the reduced level {name!r} takes no options, got {sorted(options)}")
-        return ReducedEngine(name, post_lock_periods)
+    if name in BY_NAME:
+        known = BY_NAME[name].options
+        unknown = set(options) - set(known)
+        if unknown:
+            raise ParameterError(f"the reduced level {name!r} takes "
+                                 f"{'the option(s) ' + ', '.join(known) if known else 'no options'}, "
+                                 f"got {sorted(unknown)}")
+        return ReducedEngine(name, post_lock_periods, **options)
     if name == "exudyn":
         known = set(ExudynEngine.__dataclass_fields__) - {"post_lock_periods", "allow_expensive"}   # CLI flags
         unknown = set(options) - known
         if unknown:
             raise ParameterError(f"unknown exudyn option(s) {sorted(unknown)}; known: {', '.join(sorted(known))}")
         return ExudynEngine(post_lock_periods=post_lock_periods, **options)
-    raise ParameterError(f"unknown model {name!r}; known: {', '.join(LEVELS + PRINTED)}, exudyn")
+    raise ParameterError(f"unknown model {name!r}; known: {', '.join(NAMES)}, exudyn")
 
 
 def safe_run(engine: Engine, case: Case) -> Deployment:

@@ -12,14 +12,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..reduced.levels import REGISTRY  # noqa: E402
+
 STYLE = {"figure.figsize": (6.4, 4.2), "font.size": 10, "axes.grid": True, "grid.alpha": 0.3,
          "legend.fontsize": 8.5, "legend.frameon": False, "lines.linewidth": 1.4, "savefig.bbox": "tight",
          "axes.spines.top": False, "axes.spines.right": False}
-COLORS = {"exudyn": "k", "linear": "tab:blue", "f1": "tab:purple", "f2": "tab:olive", "f3": "tab:green",
-          "f4": "tab:red", "rigid": "tab:gray", "rigid-printed": "tab:gray", "f4-printed": "tab:orange"}
-DASHED = {"rigid", "rigid-printed", "f4-printed"}   # the memo draws the rigid-deployment curve dashed
-LABELS = {"exudyn": "exact (Exudyn ANCF)", "linear": "linear", "f1": "$f_1$", "f2": "$f_2$", "f3": "$f_3$",
-          "f4": "$f_4$", "rigid": "rigid boom", "rigid-printed": "eq (7) as printed"}
+COLORS = {"exudyn": "k", **{lv.name: lv.color for lv in REGISTRY}}
+DASHED = {lv.name for lv in REGISTRY if lv.dashed}   # the memo draws the rigid-deployment curve dashed
+LABELS = {"exudyn": "exact (Exudyn ANCF)", **{lv.name: lv.label for lv in REGISTRY}}
 
 
 def _fig(title=None):

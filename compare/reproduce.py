@@ -27,13 +27,13 @@ from ..case import Case
 from ..provenance import stamp
 from ..result import Concern, Failure
 from ..reduced import closed_form as cf
+from ..reduced.levels import MEMO as LEVELS5    # the memo's approximation levels (figs 5b, 6b)
 from .engines import ExudynEngine, ReducedEngine
 from .files import atomic_write, write_table
 from .sweep import sweep
 from . import figures
 
 INF = math.inf
-LEVELS5 = ("linear", "f1", "f2", "f3", "f4")
 
 
 @dataclass(frozen=True)

@@ -1,43 +1,91 @@
 """The memo's reduced-order model: 3-DOF deployment equations (eq 3, levels linear, f1..f4, rigid),
-closed-form limits (eqs 6-13) and the post-lock-up modal solution (eq 14).
+closed-form limits (eqs 6-13) and the post-lock-up modal solution (eq 14); and, beyond the memo,
+the ``ritz`` level (the geometrically exact boom in N modes).
 
-``deploy(case, level)`` is the engine; ``closed_form``, ``postlock`` and ``derivation`` are the parts.
+``deploy(case, level)`` is the engine; ``levels`` describes every level (one entry each);
+``closed_form``, ``postlock``, ``derivation``, ``ritz`` are the parts.  Importing this package is
+light (no numba, scipy or sympy): the solvers are imported when first used.
 """
 from __future__ import annotations
 
 import dataclasses
 
-from ..case import Case
-from ..result import Deployment, Errors
-from ..result import check_periods
-from .postlock import DEFAULT_N_MODES, LockState, post_lock
-from .solve import LEVELS, PRINTED, Tolerances, check_level
-from .solve import deploy as _deploy_phase
+from ..case import Case, ParameterError
+from ..result import Deployment, Errors, check_periods
+from .levels import NAMES, PRINTED, REGISTRY, check_modes, level
 
-__all__ = ["deploy", "lock_state", "check_level", "LEVELS", "PRINTED", "Tolerances", "LockState", "DEFAULT_N_MODES"]
+__all__ = ["deploy", "default_tolerances", "lock_state", "check_level", "NAMES", "PRINTED", "REGISTRY", "level", "Tolerances",
+           "LockState", "DEFAULT_N_MODES"]
+
+_LAZY = {"Tolerances": ".solve", "LockState": ".postlock", "DEFAULT_N_MODES": ".postlock"}
+_DEFAULT = object()      # n_modes not given: postlock.DEFAULT_N_MODES (None means "to a tolerance")
 
 
-def lock_state(result: Deployment) -> LockState:
-    """The post-lock-up initial state of a locked reduced-level result.
+def __getattr__(name):          # the solvers' names, imported on first use (PEP 562)
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name], __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def default_tolerances(name: str):
+    """A level's own integration settings (reduced.Tolerances)."""
+    if level(name).equations == "ritz":
+        from .ritz import TOLERANCES
+
+        return TOLERANCES
+    from .solve import Tolerances
+
+    return Tolerances()
+
+
+def check_level(name: str) -> str:
+    """A level's name, or a ParameterError listing the known ones."""
+    return level(name).name
+
+
+def lock_state(result: Deployment):
+    """The post-lock-up initial state (eq 14) of a locked result of a derived level.
 
     The axial tip displacement is u = -(3/5) w^2 (eq 2) at the inextensible level f4; the
     other levels keep U = 0."""
+    from .postlock import LockState
+
     theta, v, w, theta_dot, v_dot, w_dot = result.info["state_lock"]
     u = -0.6 * w * w if result.model.startswith("f4") else 0.0
     return LockState(tau_D=result.tau_D, theta_dot=theta_dot, v=v, v_dot=v_dot, w=w, w_dot=w_dot, u=u)
 
 
 def deploy(case: Case, level: str = "f4", *, post_lock_periods: float | None = None,
-           n_modes: int | None = DEFAULT_N_MODES, tol: Tolerances = Tolerances()) -> Deployment:
+           n_modes=_DEFAULT, modes: int | None = None, tol=None) -> Deployment:
     """Deploy ``case`` on one reduced level; with ``post_lock_periods`` also the root moment after
-    lock-up over that many periods of the locked boom's first mode (eq 14).  ``level="rigid"``
-    with post-lock is the memo's "rigid deployment, then flexible" variant (fig 9, dashed)."""
+    lock-up over that many periods of the locked boom's first mode.
+
+    Derived levels: the post-lock-up phase is eq 14 by modal superposition with ``n_modes`` modes
+    (default postlock.DEFAULT_N_MODES; None: as many as its tolerance needs); ``level="rigid"``
+    with post-lock is the memo's "rigid deployment, then flexible" variant (fig 9, dashed).
+    ``ritz``: ``modes`` = N (default ritz.default_modes(k)), and the post-lock-up phase is the same
+    N-mode model with the root locked.  ``tol``: reduced.Tolerances (default: the level's own)."""
+    lv = globals()["level"](level)
     if post_lock_periods is not None:
         check_periods("post_lock_periods", post_lock_periods)    # before the deployment, not after
-    result = _deploy_phase(case, level, tol)
+    if lv.equations == "ritz":
+        from . import ritz
+
+        if n_modes is not _DEFAULT:
+            raise ParameterError("n_modes sets eq 14's modal series of the derived levels; the ritz level "
+                                 "takes modes")
+        return ritz.deploy(case, modes, post_lock_periods=post_lock_periods, tol=tol or default_tolerances("ritz"))
+    check_modes(lv.name, modes)
+    from .postlock import DEFAULT_N_MODES, post_lock
+    from .solve import deploy as _deploy_phase
+
+    result = _deploy_phase(case, lv.name, tol or default_tolerances(lv.name))
     if post_lock_periods is None or not result.locked:
         return result
-    pl = post_lock(case, lock_state(result), n_modes=n_modes, periods=post_lock_periods)
+    pl = post_lock(case, lock_state(result), n_modes=DEFAULT_N_MODES if n_modes is _DEFAULT else n_modes,
+                   periods=post_lock_periods)
     # the deployment's integration error (rtol 1e-10) is far below what is shown; the modal
     # truncation of the peak is the one estimated error
     errors = Errors(M_R_peak=pl.info["M_R_peak_error"],

@@ -27,14 +27,15 @@ from pathlib import Path
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
+from .levels import DERIVED as LEVELS      # the levels whose equations this module derives
+from .levels import PRINTED
+
 tau = sp.Symbol("tau")
 k, zeta, m_T, m_R = sp.symbols("k zeta m_T m_R", positive=True)
 s = sp.Symbol("s")
 theta, V, q = (sp.Function(n)(tau) for n in ("theta", "V", "q"))
 DOF = (theta, V, q)
 
-LEVELS = ("linear", "f1", "f2", "f3", "f4", "rigid")
-PRINTED = ("f4-printed", "rigid-printed")
 
 # Shape functions, eq (1), and the inertia integrals H_1..H_6 of the Appendix.
 phi = s**2 * (3 - s) / 2

@@ -22,13 +22,14 @@ import numpy as np
 from scipy.linalg import eigh
 from scipy.optimize import minimize_scalar
 
-from ..case import Case, ParameterError
+from ..case import Case
 from ..result import Deployment, PostLock, Status, check_periods
 from . import ritz_equations as R
 from .integrate import NO_LOCKUP, dense, deploy_compiled
+from .levels import check_modes
 from .solve import Tolerances, integrate_deployment
 
-__all__ = ["deploy", "DEFAULT_MODES", "TOLERANCES", "check_modes"]
+__all__ = ["deploy", "DEFAULT_MODES", "TOLERANCES"]
 
 DEFAULT_MODES = 4
 """N when none is given.  Measured (bench/convergence_ritz.py, docs/ritz.md): with 2 % damping,
@@ -44,18 +45,10 @@ highest mode's vibration, ~10 steps per period)."""
 _PEAK_POINTS = 16    # samples of M_R per post-lock-up step for the peak search (then refined)
 
 
-def check_modes(modes) -> int:
-    """N as an integer >= 1 (None: DEFAULT_MODES), or a ParameterError naming ``modes``."""
-    if modes is None:
-        return DEFAULT_MODES
-    if isinstance(modes, bool) or not isinstance(modes, (int, np.integer)) or modes < 1:
-        raise ParameterError(f"modes must be an integer >= 1, got {modes!r}")
-    return int(modes)
-
-
 def name(modes=None) -> str:
-    """The model name in results and tables: ``ritz`` at the default N, else ``ritz:modes=N``."""
-    return "ritz" if modes is None else f"ritz:modes={check_modes(modes)}"
+    """The model name in results and tables: ``ritz`` at the default N, else ``ritz:modes=N``
+    (the engine spec that makes it)."""
+    return "ritz" if check_modes("ritz", modes) is None else f"ritz:modes={modes}"
 
 
 def deploy(case: Case, modes: int | None = None, *, post_lock_periods: float | None = None,
@@ -65,7 +58,7 @@ def deploy(case: Case, modes: int | None = None, *, post_lock_periods: float | N
     periods of the locked N-mode boom's first flexible mode.  ``n_quad``: Gauss points along the
     boom (default ritz_equations.n_quad(N))."""
     model = name(modes)
-    N = check_modes(modes)
+    N = DEFAULT_MODES if modes is None else modes
     if post_lock_periods is not None:
         check_periods("post_lock_periods", post_lock_periods)
     b = R.basis(case.m_T, N, n_quad)

@@ -16,12 +16,14 @@ import numpy as np
 from ..case import Case, ParameterError, positive
 from ..result import (Caveat, Concern, Deployment, Failure, Histories, RunFailure, Status, check_lock_rate,
                       fragile_passage)
-from ._generated import LEVELS, PRINTED, SYSTEM_ID, SYSTEMS
+from ._generated import SYSTEM_ID, SYSTEMS
+from .levels import DERIVED, PRINTED, REGISTRY
 from .integrate import (BLOW_UP, LOCKED, NO_LOCKUP, NOT_FINITE, STEP_UNDERFLOW, TOO_MANY_STEPS,
                         deploy_compiled, dense)
 
-# LEVELS: the memo's levels, linear (f = 0), f1..f4 (eqs 4a-4d, A7-A10), rigid (eq 7); PRINTED: its
-# equations as printed where they differ from the derivation (docs/errata.md); both as generated.
+# DERIVED: the memo's levels, linear (f = 0), f1..f4 (eqs 4a-4d, A7-A10), rigid (eq 7); PRINTED: its
+# equations as printed where they differ from the derivation (docs/errata.md); both as generated
+# (reduced/levels.py describes each).
 
 
 @dataclass(frozen=True)
@@ -55,7 +57,8 @@ memo fig 5b; a reduced solve to tau = 100 costs milliseconds)."""
 MOMENTUM_DRIFT = 1e-3
 """|P_y| / I_theta_v above which a level that keeps no y-momentum gets a warning: its hub is
 drifting (the consistent levels keep |P_y| < 1e-9, tests/test_reduced.py)."""
-_NO_MOMENTUM = ("linear", "rigid-printed")   # free-hub levels whose v row is no momentum balance
+_NO_MOMENTUM = tuple(lv.name for lv in REGISTRY                # free-hub levels whose v row is no
+                     if lv.equations == "derived" and not lv.momentum)   # momentum balance
 
 
 def y_momentum(case: Case, y) -> float:
@@ -85,8 +88,9 @@ def _momentum_warning(case: Case, level: str, t: float, y) -> tuple[Caveat, ...]
 
 
 def check_level(level: str) -> str:
-    if level not in LEVELS + PRINTED:
-        raise ParameterError(f"model must be one of {', '.join(LEVELS + PRINTED)}; got {level!r}")
+    """A level whose equations are generated (the derived ones and the printed variants)."""
+    if level not in DERIVED + PRINTED:
+        raise ParameterError(f"model must be one of {', '.join(DERIVED + PRINTED)}; got {level!r}")
     return level
 
 
