@@ -8,7 +8,10 @@ import sympy as sp
 from boomdeploy import Case, ParameterError, Status
 from boomdeploy.reduced import closed_form as cf
 from boomdeploy.reduced import derivation as D
+from boomdeploy.reduced.levels import REGISTRY
 from boomdeploy.reduced.solve import Tolerances, deploy, rhs
+
+DERIVED = [lv for lv in REGISTRY if lv.equations == "derived" and not lv.printed]
 from scipy.integrate import solve_ivp
 
 
@@ -91,13 +94,15 @@ def _energy_drift(level, case, tau_end):
     return np.max(np.abs(e - e[0])) / abs(e[0])
 
 
-@pytest.mark.parametrize("level", ["f2", "f4", "rigid", "linear"])
-@pytest.mark.parametrize("m_R", [math.inf, 2.0])
-def test_lagrangian_levels_conserve_energy(level, m_R):
-    case = Case(1.5, m_R=m_R)
-    if level == "linear" and not case.fixed_hub:
+@pytest.mark.parametrize("level,hub", [(lv.name, hub) for lv in DERIVED for hub in ("fixed", "free")])
+def test_lagrangian_levels_conserve_energy(level, hub):
+    """Every (level, hub) the registry says conserves energy does; the others have no energy."""
+    case = Case(1.5, m_R=math.inf if hub == "fixed" else 2.0)
+    if hub not in next(lv for lv in DERIVED if lv.name == level).energy:
+        if level in ("f1", "f3"):
+            return                    # no Lagrangian at all: their drift is the next test
         with pytest.raises(ValueError):
-            D.energy(level, False)
+            D.energy(level, case.fixed_hub)
         return
     assert _energy_drift(level, case, 4.0) < 1e-8
 
@@ -105,7 +110,9 @@ def test_lagrangian_levels_conserve_energy(level, m_R):
 def test_inconsistent_levels_do_not_conserve_energy():
     """f1 and f3 keep a w-row term without its theta-row partner: energy drifts (memo's point)."""
     E_f2 = D.energy("f2", True)
-    for level, k in (("f1", 0.03), ("f3", 0.8)):
+    stiffness = {"f1": 0.03, "f3": 0.8}               # f1 blows up beyond k ~ 0.02
+    assert set(stiffness) == {lv.name for lv in DERIVED if not lv.energy}
+    for level, k in stiffness.items():
         sol = solve_ivp(rhs(level, Case(k)), (0, 1.5), np.zeros(6), method="DOP853", rtol=1e-11,
                         atol=1e-13, dense_output=True)
         params = {D.k: k, D.zeta: 0, D.m_T: 1.0, D.m_R: 0}
@@ -114,7 +121,7 @@ def test_inconsistent_levels_do_not_conserve_energy():
         assert np.max(np.abs(e - e[0])) / abs(e[0]) > 1e-3, level
 
 
-@pytest.mark.parametrize("level", ["f1", "f2", "f3", "f4", "rigid"])
+@pytest.mark.parametrize("level", [lv.name for lv in DERIVED if lv.momentum])
 def test_free_hub_conserves_y_momentum(level):
     case = Case(0.6 if level != "f1" else 0.01, m_R=0.7, m_T=0.5)   # f1 blows up beyond k ~ 0.02
     p = D.y_momentum(level)
