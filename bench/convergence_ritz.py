@@ -9,7 +9,9 @@ Reference: the Exudyn model at n_el = 64, dtau = 2.5e-4; its error bar is the di
 n_el = 32, dtau = 5e-4 (w_lock converges first order in dtau, so this bounds the finer run's error
 generously).  compare/reference.py (the project's reference table) was not on main when this was
 written; these runs stand in for it.  Peak root moments (2 periods of the locked boom's first
-mode) for k <= 1, where the Exudyn peak converges (docs/models.md, open points).
+mode) for k <= 1 and the fixed hub, where the Exudyn peak converges (docs/models.md, open points);
+not for the free hub: there the Exudyn post-lock-up run at n_el = 64 does not finish (k = 0.1,
+m_R = 1: > 60 s of wall time at dtau = 5e-4 and 2.5e-4, against 4 s at n_el = 32).
 
 Prints, per family: the reference with its bar; ritz minus reference for N = 1, 2, 4, 8, 16 in
 tau_D, w_lock and M_R_peak ("*": within bar + 1e-3 for tau_D, bar + 1e-3 for w_lock); the smallest
@@ -38,7 +40,7 @@ def value(row, name):
 
 
 def fmt(x, width=10, spec="+.1e"):
-    return f"{'-':>{width}}" if not math.isfinite(x) else f"{x:{width}{spec}}"
+    return ("-" if not math.isfinite(x) else f"{x:{spec}}").rjust(width)
 
 
 def main():
@@ -55,8 +57,9 @@ def main():
     for fam, extra in FAMILIES.items():
         for k in ks:
             case = Case(k, **extra)
-            peak = PERIODS if (k <= K_PEAK and fam != "undamped") else None
-            engines = [ExudynEngine(*fine, post_lock_periods=peak), ExudynEngine(*coarse, post_lock_periods=peak)]
+            peak = PERIODS if (k <= K_PEAK and fam == "damped") else None
+            engines = [ExudynEngine(*fine, post_lock_periods=peak, estimate=False),
+                       ExudynEngine(*coarse, post_lock_periods=peak, estimate=False)]
             engines += [ReducedEngine("ritz", peak, modes=N) for N in Ns]
             table[fam, k] = (case, engines)
     points = [(c, e) for c, es in table.values() for e in es]

@@ -71,8 +71,9 @@ def claims(run, d56, d7, d8, d9, maps, fragile: dict | None = None) -> list[dict
     big = run.plan.large_k
     rows = []
     # thresholds (m_R = inf, m_T = 1)
-    onset = {n: m.get((INF, 1.0), math.nan) for (n, crit), m in maps.items() if crit == "deflection"}
-    drop = {n: m.get((INF, 1.0), math.nan) for (n, crit), m in maps.items() if crit == "deploy_time"}
+    memo = {key: m for key, m in maps.items() if key[0] in ("exudyn", "linear", "f4")}   # the claim's models
+    onset = {n: m.get((INF, 1.0), math.nan) for (n, crit), m in memo.items() if crit == "deflection"}
+    drop = {n: m.get((INF, 1.0), math.nan) for (n, crit), m in memo.items() if crit == "deploy_time"}
     rows.append(_row("C1", "A threshold value of k near one, beyond which the deflections become large and the "
                      "deployment time drops (m_T = 1, m_R = inf)", "about 1 (exact, linear and f4)",
                      {**{f"k* deflection, {n}": v for n, v in onset.items()},

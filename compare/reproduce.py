@@ -50,6 +50,8 @@ class Plan:
     map_scan: tuple               # k scan of the threshold search
     map_bisections: int
     exudyn_map: tuple             # (n_el, dtau) of the Exudyn threshold map
+    k_ritz: tuple = ()            # the ritz level's convergence figure (zeta = RITZ_ZETA)
+    ritz_modes: tuple = ()        # its N
     post_lock_periods: float = 2.0
     large_k: float = 1e4          # "k -> infinity" of the reduced limits
 
@@ -60,12 +62,14 @@ def _geom(a, b, n):
 
 QUICK = Plan(k_grid=_geom(0.01, 100, 9), k_moment=_geom(0.01, 1, 4), exudyn=((4, 2e-3), (8, 2e-3)),
              m_R_grid=_geom(0.01, 100, 9), m_T_fig7=(0.0, 1.0), map_m_R=(1.0, INF), map_m_T=(1.0,),
-             map_scan=_geom(0.1, 100, 7), map_bisections=2, exudyn_map=(4, 2e-3))
+             map_scan=_geom(0.1, 100, 7), map_bisections=2, exudyn_map=(4, 2e-3),
+             k_ritz=_geom(0.1, 10, 3), ritz_modes=(1, 4))
 FULL = Plan(k_grid=_geom(0.01, 100, 49), k_moment=_geom(0.01, 1, 13),
             exudyn=((8, 1e-3), (16, 1e-3), (16, 5e-4), (32, 5e-4)),
             m_R_grid=_geom(0.01, 100, 41), m_T_fig7=(0.0, 0.25, 1.0, 4.0),
             map_m_R=(0.1, 0.3, 1.0, 3.0, 10.0, INF), map_m_T=(0.0, 0.3, 1.0, 3.0),
-            map_scan=_geom(0.05, 100, 23), map_bisections=6, exudyn_map=(8, 1e-3))
+            map_scan=_geom(0.05, 100, 23), map_bisections=6, exudyn_map=(8, 1e-3),
+            k_ritz=_geom(0.01, 100, 17), ritz_modes=(1, 2, 4, 8))
 
 
 @dataclass
@@ -261,6 +265,45 @@ def do_fig9(run: Run):
     return ks, f4, rig, band
 
 
+RITZ_ZETA = 0.02        # damped: the lock-up state converges (undamped first passages do not, docs/models.md)
+
+
+def do_ritz(run: Run):
+    """Beyond the memo: the ritz level's tau_D and |w_lock| against k for several N, with the
+    Exudyn band (m_T = 1, m_R = inf, zeta = RITZ_ZETA)."""
+    ks = list(run.plan.k_ritz)
+    cases = [Case(k, zeta=RITZ_ZETA) for k in ks]
+    ritz = [ReducedEngine("ritz", modes=N) for N in run.plan.ritz_modes]
+    exu = [ExudynEngine(n, dt, estimate=False) for n, dt in run.plan.exudyn]
+    rows = run.sweep(ritz + exu, cases)
+    keys = [e.key for e in exu]
+    data = {q: {e.modes: np.array([_val(_by(rows, e.name).get(k), q) for k in ks]) for e in ritz}
+            for q in ("tau_D", "w_lock")}
+    band_t = _band(rows, keys, ks, "tau_D")
+    bw = _band(rows, keys, ks, "w_lock")
+    band_w = (bw[0], *np.sort(np.abs(np.array(bw[1:3])), axis=0), np.abs(bw[3]))
+    label = lambda N: f"ritz, N = {N}"   # noqa: E731
+    run.save(figures.curves_vs_k(rf"ritz level: deployment time, $\zeta$ = {RITZ_ZETA:g}", r"$\tau_D$", ks,
+                                 {label(N): y for N, y in data["tau_D"].items()}, band=band_t),
+             "ritz_tau_D", f"Beyond the memo: tau_D against k of the ritz level for N = "
+             f"{', '.join(map(str, run.plan.ritz_modes))} and the Exudyn band (m_T = 1, m_R = inf, zeta = {RITZ_ZETA:g})")
+    run.save(figures.curves_vs_k(rf"ritz level: tip deflection at lock-up, $\zeta$ = {RITZ_ZETA:g}",
+                                 r"$|w/L|$ at $\tau_D$", ks, {label(N): np.abs(y) for N, y in data["w_lock"].items()},
+                                 band=band_w, logy=True),
+             "ritz_w_lock", "Beyond the memo: |w/L| at lock-up against k of the ritz level for several N and "
+             "the Exudyn band")
+    table = []
+    for i, k in enumerate(ks):
+        row = {"k": k, "tau_D_exudyn": band_t[3][i], "tau_D_exudyn_lo": band_t[1][i], "tau_D_exudyn_hi": band_t[2][i],
+               "w_lock_exudyn": bw[3][i]}
+        for N in run.plan.ritz_modes:
+            row[f"tau_D_ritz{N}"], row[f"w_lock_ritz{N}"] = data["tau_D"][N][i], data["w_lock"][N][i]
+        table.append(row)
+    run.table(table, "ritz_data", f"ritz level against Exudyn, zeta = {RITZ_ZETA:g} (m_T = 1, m_R = inf)",
+              {"exudyn_discretisations": [list(x) for x in run.plan.exudyn], "ritz_modes": list(run.plan.ritz_modes)})
+    return data, band_t
+
+
 # ------------------------------------------------------------------------------ threshold map
 
 W_LARGE = 0.25          # |w/L| at lock-up that counts as a large deflection
@@ -314,7 +357,7 @@ def do_threshold_map(run: Run):
     cells = [(mr, mt) for mt in run.plan.map_m_T for mr in run.plan.map_m_R]
     n, dt = run.plan.exudyn_map
     engines = {"f4": lambda: ReducedEngine("f4"), "linear": lambda: ReducedEngine("linear"),
-               "exudyn": lambda: ExudynEngine(n, dt, estimate=False)}
+               "ritz": lambda: ReducedEngine("ritz"), "exudyn": lambda: ExudynEngine(n, dt, estimate=False)}
     maps = {(name, crit): m for name, make in engines.items() for crit, m in threshold(run, make, cells).items()}
     for (name, crit), m in maps.items():
         grid = [[m[(mr, mt)] for mr in run.plan.map_m_R] for mt in run.plan.map_m_T]
@@ -345,6 +388,7 @@ def reproduce(out: str | Path, plan: Plan = FULL, *, workers: int | None = None,
     d7 = do_fig7(run)
     d8 = do_fig8(run)
     d9 = do_fig9(run)
+    do_ritz(run)
     maps = do_threshold_map(run)
     rows = claims(run, d56, d7, d8, d9, maps, fragile_points(red, exu, run.plan.exudyn[-1]))
     run.table(rows, "claims", "The memo's claims checked", {})

@@ -1,10 +1,16 @@
-"""A compiled Dormand-Prince 8(5,3) integrator with the lock-up event, for the generated systems.
+"""A compiled Dormand-Prince 8(5,3) integrator with the lock-up event, for every reduced level.
 
 The method and its step control are those of Hairer, Norsett & Wanner (and of scipy's DOP853,
 whose coefficient tables are used); the whole loop runs in numba, so one deployment costs
 microseconds per step instead of a Python call per stage.  The lock-up instant is located to
 round-off: the step that crosses theta = pi/2 is redone from its start with the step length
 solved for (the RK step itself is the interpolant, as accurate as any accepted step).
+
+Systems: the generated levels (reduced/_generated.py, 6 states, sid >= 0) and the ritz level
+(reduced/ritz_equations.py, 2 (N + 2) states, sid = RITZ), all with the state layout
+(theta, v, deflections..., their rates); one float array p carries each system's parameters.
+(numba's on-disk cache of this module does not notice edits of the modules it calls: after
+changing _generated.py or ritz_equations.py, delete reduced/__pycache__/*.nbi, *.nbc.)
 """
 from __future__ import annotations
 

@@ -29,18 +29,27 @@ from .integrate import NO_LOCKUP, dense, deploy_compiled
 from .levels import check_modes
 from .solve import Tolerances, integrate_deployment
 
-__all__ = ["deploy", "DEFAULT_MODES", "TOLERANCES"]
+__all__ = ["deploy", "default_modes", "TOLERANCES"]
 
-DEFAULT_MODES = 4
-"""N when none is given.  Measured (bench/convergence_ritz.py, docs/ritz.md): with 2 % damping,
-m_T = 1, fixed hub and k <= 10, N = 4 is within 2e-4 of N = 16 in tau_D and 5e-4 in w_lock, and
-within the Exudyn reference's error bar + 1e-3; N = 2 is off by up to 2e-3."""
+def default_modes(k: float) -> int:
+    """N when none is given: 2 for k <= 0.3, 4 for k <= 2, else 8.
 
-TOLERANCES = Tolerances(rtol=1e-7, atol=1e-9)
-"""Integration tolerances of this level.  Against rtol 1e-10 (N = 4, k = 1): tau_D moves by 3e-12
-(zeta = 0.02) and 3e-8 (zeta = 0, where the release excites every mode), w_lock by 1.3e-10 and
-3e-8, far below the truncation error in N, in 45 % of the steps (the step is set by resolving the
-highest mode's vibration, ~10 steps per period)."""
+    The stated accuracy is the issue's criterion: tau_D within the full model's error bar + 1e-3.
+    Measured (bench/convergence_ritz.py, docs/ritz.md; zeta = 0.02, m_T = 1, fixed hub and
+    m_R = 1, k = 0.01 .. 10 against Exudyn n_el = 64, dtau = 2.5e-4): that N is the smallest that
+    meets it (N = 1 is enough only for k <= 0.03, N = 4 fails at k = 3 by 1.3e-3, N = 8 holds to
+    k = 10); against N = 16 it is within 7.4e-4 in tau_D and 1.2e-3 in w_lock (N = 2 at k = 0.3),
+    within 2.5e-4 for 0.3 < k <= 10.  Fewer modes are faster: the step follows the highest
+    mode's frequency, ~N^2 / sqrt(k).  Beyond k ~ 10 the boom folds and no N up to 16 meets the
+    criterion (docs/ritz.md): give modes explicitly there."""
+    return 2 if k <= 0.3 else 4 if k <= 2.0 else 8
+
+
+TOLERANCES = Tolerances(rtol=1e-6, atol=1e-8)
+"""Integration tolerances of this level.  Against rtol 1e-10 (N = 4, k = 1): tau_D moves by 2e-10
+(zeta = 0.02) and 4e-7 (zeta = 0, where the release excites every mode), w_lock by 5e-10 and
+2e-7, far below the truncation error in N (>= 1e-5), in 35 % of the steps (the step is set by
+resolving the highest mode's vibration, ~6 steps per period at this tolerance)."""
 
 _PEAK_POINTS = 16    # samples of M_R per post-lock-up step for the peak search (then refined)
 
@@ -54,11 +63,11 @@ def name(modes=None) -> str:
 def deploy(case: Case, modes: int | None = None, *, post_lock_periods: float | None = None,
            tol: Tolerances = TOLERANCES, n_quad: int | None = None) -> Deployment:
     """Deploy ``case`` with the N-mode geometrically exact boom (N = ``modes``, default
-    DEFAULT_MODES); with ``post_lock_periods`` also the post-lock-up root moment over that many
+    default_modes(case.k)); with ``post_lock_periods`` also the post-lock-up root moment over that many
     periods of the locked N-mode boom's first flexible mode.  ``n_quad``: Gauss points along the
     boom (default ritz_equations.n_quad(N))."""
     model = name(modes)
-    N = DEFAULT_MODES if modes is None else modes
+    N = default_modes(case.k) if modes is None else modes
     if post_lock_periods is not None:
         check_periods("post_lock_periods", post_lock_periods)
     b = R.basis(case.m_T, N, n_quad)

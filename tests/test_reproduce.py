@@ -12,10 +12,10 @@ from boomdeploy.reduced import deploy
 
 FIGURES = ("fig3_frequencies", "fig4_theta_histories", "fig5a_tau_D", "fig5b_tau_D_levels", "fig6a_w_lock",
            "fig6b_w_lock_levels", "fig7_rigid_tau_D", "fig8_damping", "fig9_root_moment",
-           *(f"threshold_map_{e}_{c}" for e in ("f4", "linear", "exudyn") for c in ("deflection", "deploy_time")),
-           "one_mode_vs_full")
+           *(f"threshold_map_{e}_{c}" for e in ("f4", "linear", "ritz", "exudyn") for c in ("deflection", "deploy_time")),
+           "one_mode_vs_full", "ritz_tau_D", "ritz_w_lock")
 TABLES = ("claims", "errata_consequences", "figs5_6_data", "fig7_data", "fig9_data", "threshold_map",
-          "one_mode_vs_full")
+          "one_mode_vs_full", "ritz_data")
 
 
 def rows(path):
@@ -61,6 +61,9 @@ def test_figure_data_are_the_engines_numbers(out):
     fig7 = rows(out / "fig7_data.csv")
     for r in fig7:
         assert float(r["tau_D"]) == pytest.approx(cf.rigid_lock(Case(1.0, m_T=float(r["m_T"]), m_R=float(r["m_R"]))).tau_D)
+    for r in rows(out / "ritz_data.csv"):
+        d = deploy(Case(float(r["k"]), zeta=0.02), "ritz", modes=4)
+        assert float(r["tau_D_ritz4"]) == pytest.approx(d.tau_D, rel=1e-9)
     err = {r["erratum"] + r["quantity"]: r for r in rows(out / "errata_consequences.csv")}
     assert any("unstable" in r["printed"] for r in err.values())
 

@@ -131,19 +131,23 @@ def test_quadrature_rule_is_converged():
         assert abs(a.tau_D - b.tau_D) < 1e-9 and abs(a.w_lock - b.w_lock) < 1e-9
 
 
-def test_integration_tolerance_is_converged():
-    case = Case(1.0, zeta=0.02)
+@pytest.mark.parametrize("zeta,tol", [(0.02, 1e-8), (0.0, 2e-6)])
+def test_integration_tolerance_is_converged(zeta, tol):
+    """The level's tolerances against rtol 1e-11 (measured 2e-10 / 5e-10 damped, 4e-7 / 2e-7
+    undamped, where the release excites every mode)."""
+    case = Case(1.0, zeta=zeta)
     a, b = deploy(case, "ritz"), deploy(case, "ritz", tol=TIGHT)
-    assert abs(a.tau_D - b.tau_D) < 1e-9 and abs(a.w_lock - b.w_lock) < 1e-8
+    assert abs(a.tau_D - b.tau_D) < tol and abs(a.w_lock - b.w_lock) < tol
     assert abs(a.histories.theta[-1] - math.pi / 2) < 1e-12
 
 
 @pytest.mark.parametrize("k,m_R,tol_tau,tol_w", [(0.3, math.inf, 5e-4, 1e-3), (1.0, 1.0, 5e-4, 1e-3)])
 def test_agrees_with_the_exudyn_model(k, m_R, tol_tau, tol_w):
     """Damped cases, Exudyn at n_el = 16, dtau = 1e-3 (its own error there: ~2e-4, docs/models.md)
-    against ritz at its default N (measured differences 1.3e-4 / 2.7e-4 at k = 0.3, fixed hub)."""
+    against ritz at N = 4 (measured differences 1.3e-4 / 2.7e-4 at k = 0.3, fixed hub; 1.4e-4 /
+    5.4e-4 at k = 1, m_R = 1)."""
     case = Case(k, m_R=m_R, zeta=0.02)
-    r, e = deploy(case, "ritz"), exudyn(case, n_el=16, dtau=1e-3)
+    r, e = deploy(case, "ritz", modes=4), exudyn(case, n_el=16, dtau=1e-3)
     assert r.locked and e.locked
     assert abs(r.tau_D - e.tau_D) < tol_tau and abs(r.w_lock - e.w_lock) < tol_w
     assert abs(r.v_lock - e.v_lock) < tol_w
@@ -173,7 +177,7 @@ def test_post_lock_peak_converges_in_N_towards_the_full_model():
     pl = peaks[4]
     assert pl.window == pytest.approx(1.5 * 2 * math.pi / pl.info["omega_1"])
     assert np.max(np.abs(pl.M_R)) <= pl.M_R_peak * (1 + 1e-12)
-    assert pl.tau[0] == pytest.approx(deploy(case, "ritz").tau_D)
+    assert pl.tau[0] == pytest.approx(deploy(case, "ritz", modes=4).tau_D, abs=1e-12)
 
 
 def test_options_and_errors_name_the_parameter():
@@ -195,3 +199,13 @@ def test_registry_is_light():
             "print(','.join(m for m in ('numba', 'scipy', 'sympy') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == ""
+
+
+@pytest.mark.parametrize("k,tol", [(0.3, 1.3e-3), (2.0, 3e-4), (6.0, 3e-4)])
+def test_default_modes_meet_the_stated_accuracy(k, tol):
+    """ritz.default_modes against N = 16 (damped): within 7.4e-4 / 1.2e-3 (tau_D / w_lock) at
+    k = 0.3 with N = 2, within 2.5e-4 for 0.3 < k <= 10 (measured, docs/ritz.md)."""
+    case = Case(k, zeta=0.02)
+    d, ref = deploy(case, "ritz"), deploy(case, "ritz", modes=16)
+    assert d.info["modes"] == ritz.default_modes(k) < 16
+    assert abs(d.tau_D - ref.tau_D) < tol and abs(d.w_lock - ref.w_lock) < tol
