@@ -45,7 +45,7 @@ def median_time(fn, repeats):
 
 def one_solve(zeta, repeats):
     case = Case(1.0, zeta=zeta)
-    ref = exudyn(case, n_el=64, dtau=2.5e-4)
+    ref = exudyn(case, n_el=64, dtau=2.5e-4, estimate=False)
     deploy(case, "ritz")                                        # load the compiled code
     t_r, r = median_time(lambda: deploy(case, "ritz"), 5 * repeats)
     err = lambda d: (abs(d.tau_D - ref.tau_D), abs(d.w_lock - ref.w_lock))   # noqa: E731
@@ -56,7 +56,7 @@ def one_solve(zeta, repeats):
     print(f"   ritz N = {default_modes(case.k):<2d}            {1e3 * t_r:9.2f}   {er[0]:9.1e}   {er[1]:9.1e}")
     best = None
     for n, dt in GRID:
-        t_e, e = median_time(lambda: exudyn(case, n_el=n, dtau=dt), max(1, repeats // 2))
+        t_e, e = median_time(lambda: exudyn(case, n_el=n, dtau=dt, estimate=False), max(1, repeats // 2))
         ee = err(e) if e.locked else (float("inf"),) * 2
         ok = ee[0] <= er[0] and ee[1] <= er[1]
         print(f"   exudyn ({n:2d}, {dt:6.0e})      {1e3 * t_e:9.2f}   {ee[0]:9.1e}   {ee[1]:9.1e}"

@@ -147,7 +147,7 @@ def test_agrees_with_the_exudyn_model(k, m_R, tol_tau, tol_w):
     against ritz at N = 4 (measured differences 1.3e-4 / 2.7e-4 at k = 0.3, fixed hub; 1.4e-4 /
     5.4e-4 at k = 1, m_R = 1)."""
     case = Case(k, m_R=m_R, zeta=0.02)
-    r, e = deploy(case, "ritz", modes=4), exudyn(case, n_el=16, dtau=1e-3)
+    r, e = deploy(case, "ritz", modes=4), exudyn(case, n_el=16, dtau=1e-3, estimate=False)
     assert r.locked and e.locked
     assert abs(r.tau_D - e.tau_D) < tol_tau and abs(r.w_lock - e.w_lock) < tol_w
     assert abs(r.v_lock - e.v_lock) < tol_w
