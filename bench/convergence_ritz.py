@@ -7,8 +7,9 @@ Families (m_T = 1): "damped" zeta = 0.02, fixed hub; "free hub" zeta = 0.02, m_R
 zeta = 0, fixed hub (first passages of a rough theta(tau): fragile, see docs/models.md).
 Reference: the Exudyn model at n_el = 64, dtau = 2.5e-4; its error bar is the difference from
 n_el = 32, dtau = 5e-4 (w_lock converges first order in dtau, so this bounds the finer run's error
-generously).  compare/reference.py (the project's reference table) was not on main when this was
-written; these runs stand in for it.  Peak root moments (2 periods of the locked boom's first
+generously).  The project's reference table (compare/reference.py) had no data shipped
+(reference.json) when this was written: these runs stand in for it, and when it is shipped the
+script also prints ritz against it.  Peak root moments (2 periods of the locked boom's first
 mode) for k <= 1 and the fixed hub, where the Exudyn peak converges (docs/models.md, open points);
 not for the free hub: there the Exudyn post-lock-up run at n_el = 64 does not finish (k = 0.1,
 m_R = 1: > 60 s of wall time at dtau = 5e-4 and 2.5e-4, against 4 s at n_el = 32).
@@ -118,7 +119,40 @@ def main():
         print(f"| {k:g} | " + " | ".join(str(smallest.get((fam, k), "none")) for fam in FAMILIES) + " |")
     failed = [(r["model"], key, c) for (key, c), r in res.items() if r["status"] != "locked"]
     print(f"\nnot locked: {len(failed)}" + "".join(f"\n  {m} {c}: {res[key, c]['reason']}" for m, key, c in failed))
+    against_reference_table(Ns, a.workers, a.cache)
     print(f"total {time.perf_counter() - t0:.0f} s")
+
+
+def against_reference_table(Ns, workers, cache):
+    """The same differences against the project's reference table (compare/reference.py), when
+    its data file is shipped: value +- bar per case, ritz N minus it ("*": within bar + TOL)."""
+    from boomdeploy.compare import reference
+
+    try:
+        table = reference.load()
+    except FileNotFoundError:
+        print("\ncompare/reference.json is not shipped yet: no comparison with the reference table")
+        return
+    engines = {(N, r.post_lock_periods): ReducedEngine("ritz", r.post_lock_periods, modes=N)
+               for r in table for N in Ns}
+    rows = {}
+    for (N, periods), e in engines.items():
+        cases = [r.case for r in table if r.post_lock_periods == periods]
+        for c, row in zip(cases, sweep([e], cases, cache_dir=cache, workers=workers, progress=False).rows):
+            rows[N, c] = row
+    for q in ("tau_D", "w_lock", "M_R_peak"):
+        print(f"\n{q} against the reference table: ritz N minus reference (* within bar + {TOL:g})\n")
+        print("| case | reference | bar | " + " | ".join(f"N = {N}" for N in Ns) + " |")
+        print("|---|---|---|" + "---|" * len(Ns))
+        for r in table:
+            ref, bar = r.value(q), getattr(r.errors, q)
+            if not math.isfinite(ref):
+                continue
+            cells = []
+            for N in Ns:
+                d = value(rows[N, r.case], q) - ref
+                cells.append(fmt(d) + ("*" if abs(d) <= bar + TOL else " "))
+            print(f"| {r.name}{' (fragile)' if r.fragile else ''} | {ref:.6f} | {bar:.1e} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
