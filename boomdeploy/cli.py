@@ -63,8 +63,8 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="deploy one case on one model and print the result")
     run.add_argument("--model", choices=levels + ("exudyn",), default="f4",
                      help="reduced level (the memo's, or ritz) or the Exudyn model (default f4)")
-    run.add_argument("--modes", type=int, help="ritz: number of modes N (default 2, 4, 8 for k up to 0.3, "
-                     "2, beyond: tau_D within the full model's error bar + 1e-3 for k <= 10; docs/ritz.md)")
+    run.add_argument("--modes", type=int, help="ritz: number of modes N (default 2, 4, 8, 16 for k up to "
+                     "0.3, 2, 10, beyond: tau_D within the full model's error bar + 1e-3; docs/ritz.md)")
     _add_case_arguments(run)
     run.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS",
                      help="also solve the post-lock-up vibration for this many periods of its first mode")

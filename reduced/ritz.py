@@ -23,7 +23,7 @@ from scipy.linalg import eigh
 from scipy.optimize import minimize_scalar
 
 from ..case import Case
-from ..result import Deployment, PostLock, Status, check_periods
+from ..result import Deployment, Failure, PostLock, RunFailure, Status, check_periods
 from . import ritz_equations as R
 from .integrate import NO_LOCKUP, dense, deploy_compiled
 from .levels import check_modes
@@ -31,18 +31,18 @@ from .solve import Tolerances, integrate_deployment
 
 __all__ = ["deploy", "default_modes", "TOLERANCES"]
 
+
 def default_modes(k: float) -> int:
-    """N when none is given: 2 for k <= 0.3, 4 for k <= 2, else 8.
+    """N when none is given: 2 for k <= 0.3, 4 for k <= 2, 8 for k <= 10, else 16.
 
     The stated accuracy is the issue's criterion: tau_D within the full model's error bar + 1e-3.
     Measured (bench/convergence_ritz.py, docs/ritz.md; zeta = 0.02, m_T = 1, fixed hub and
-    m_R = 1, k = 0.01 .. 10 against Exudyn n_el = 64, dtau = 2.5e-4): that N is the smallest that
-    meets it (N = 1 is enough only for k <= 0.03, N = 4 fails at k = 3 by 1.3e-3, N = 8 holds to
-    k = 10); against N = 16 it is within 7.4e-4 in tau_D and 1.2e-3 in w_lock (N = 2 at k = 0.3),
-    within 2.5e-4 for 0.3 < k <= 10.  Fewer modes are faster: the step follows the highest
-    mode's frequency, ~N^2 / sqrt(k).  Beyond k ~ 10 the boom folds and no N up to 16 meets the
-    criterion (docs/ritz.md): give modes explicitly there."""
-    return 2 if k <= 0.3 else 4 if k <= 2.0 else 8
+    m_R = 1, k = 0.01 .. 100, against Exudyn n_el = 64, dtau = 2.5e-4): this N meets it at every
+    k of the study, and is the smallest that does where the two hubs agree on it (N = 4 fails at
+    k = 3 by 1.3e-3, N = 8 at k = 30 with the free hub by 3.6e-3); against N = 16 it is within
+    7.4e-4 in tau_D and 1.2e-3 in w_lock (N = 2 at k = 0.3), within 3e-4 for 0.3 < k <= 10.
+    Fewer modes are faster: the step follows the highest mode's frequency, ~N^2 / sqrt(k)."""
+    return 2 if k <= 0.3 else 4 if k <= 2.0 else 8 if k <= 10.0 else 16
 
 
 TOLERANCES = Tolerances(rtol=1e-6, atol=1e-8)
@@ -77,9 +77,11 @@ def deploy(case: Case, modes: int | None = None, *, post_lock_periods: float | N
     if post_lock_periods is None or not result.locked:
         return result
     y = np.array(result.info["state_lock"])
-    pl = post_lock(case, b, y, result.tau_D, post_lock_periods, tol)
-    if isinstance(pl, str):
-        return dataclasses.replace(result, status=Status.FAILED, reason=f"post-lock-up: {pl}")
+    try:
+        pl = post_lock(case, b, y, result.tau_D, post_lock_periods, tol)
+    except RunFailure as err:
+        return dataclasses.replace(result, status=Status.FAILED, reason=f"post-lock-up: {err.reason}",
+                                   failure=err.failure)
     return dataclasses.replace(result, post_lock=pl)
 
 
@@ -116,8 +118,9 @@ def locked_frequency(case: Case, b: R.Basis) -> float:
 
 
 def post_lock(case: Case, b: R.Basis, y_lock: np.ndarray, tau_D: float, periods: float,
-              tol: Tolerances, n_points: int = 2001) -> PostLock | str:
-    """Latch, then the locked N-mode boom over ``periods`` first-mode periods: PostLock, or a reason."""
+              tol: Tolerances, n_points: int = 2001) -> PostLock:
+    """Latch, then the locked N-mode boom over ``periods`` first-mode periods (RunFailure if the
+    integration breaks down)."""
     y0, e_lost = latch(case, b, y_lock)
     omega_1 = locked_frequency(case, b)
     window = periods * 2.0 * math.pi / omega_1
@@ -127,9 +130,10 @@ def post_lock(case: Case, b: R.Basis, y_lock: np.ndarray, tau_D: float, periods:
         status, ts, ys, Fs, n_rhs = deploy_compiled(R.RITZ, p, y0, tau_D, tol.rtol, tol.atol, tau_D + window,
                                                     tol.w_max, tol.max_steps, False)
     except ZeroDivisionError:
-        return "the mass matrix became singular"
+        raise RunFailure(Failure.SINGULAR, "the locked boom's mass matrix became singular") from None
     if status != NO_LOCKUP or ts[-1] < tau_D + window * (1 - 1e-12):
-        return f"the locked boom's integration stopped at tau = {ts[-1]:.6g} (status {status})"
+        raise RunFailure(Failure.SOLVER, f"the locked boom's integration stopped at tau = {ts[-1]:.6g} "
+                                         f"(integrator status {status})")
     moment = lambda tau: R.root_moment(dense(ts, ys, Fs, np.atleast_1d(tau))[2:nd], b)   # noqa: E731
     tau = tau_D + np.linspace(0.0, window, n_points)
     # every step resolves the highest mode kept: _PEAK_POINTS samples per step, then the best one
