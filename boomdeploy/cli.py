@@ -25,6 +25,13 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
 
 
+def _modes(text: str) -> int:
+    """argparse type of --modes: a whole number >= 1."""
+    if not text.strip().isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}")
+    return int(text)
+
+
 def _add_case_arguments(p: argparse.ArgumentParser, k_required: bool = True) -> None:
     # defaults are Case's (None here: a sweep can tell a given value from a default)
     p.add_argument("--k", type=_number, required=k_required, help="stiffness parameter k = kbar L / EI (> 0)")
@@ -51,7 +58,7 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"boomdeploy: error: {message}\n")
 
 
-FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta", "modes": "--modes"}
+FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta"}
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -63,7 +70,7 @@ def _parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="deploy one case on one model and print the result")
     run.add_argument("--model", choices=levels + ("exudyn",), default="f4",
                      help="reduced level (the memo's, or ritz) or the Exudyn model (default f4)")
-    run.add_argument("--modes", type=int, help="ritz: number of modes N (default 2, 4, 8, 16 for k up to "
+    run.add_argument("--modes", type=_modes, help="ritz: number of modes N (default 2, 4, 8, 16 for k up to "
                      "0.3, 2, 10, beyond: tau_D within the full model's error bar + 1e-3; docs/ritz.md)")
     _add_case_arguments(run)
     run.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS",

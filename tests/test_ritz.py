@@ -209,3 +209,18 @@ def test_default_modes_meet_the_stated_accuracy(k, tol):
     d, ref = deploy(case, "ritz"), deploy(case, "ritz", modes=16)
     assert d.info["modes"] == ritz.default_modes(k) < 16
     assert abs(d.tau_D - ref.tau_D) < tol and abs(d.w_lock - ref.w_lock) < tol
+
+
+def test_cli_runs_the_ritz_level(capsys):
+    import json
+
+    from boomdeploy.cli import main
+
+    assert main(["run", "--model", "ritz", "--modes", "3", "--k", "0.5", "--zeta", "0.02", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    ref = deploy(Case(0.5, zeta=0.02), "ritz", modes=3)
+    assert d["model"] == "ritz:modes=3" and d["tau_D"] == ref.tau_D and d["info"]["modes"] == 3
+    for args in (["--model", "ritz", "--modes", "0"], ["--model", "f4", "--modes", "2"]):
+        with pytest.raises(SystemExit) as e:
+            raise SystemExit(main(["run", *args, "--k", "1"]))
+        assert e.value.code == 2 and "--modes" in capsys.readouterr().err
