@@ -119,14 +119,13 @@ def basis(m_T: float, n_modes: int, n_g: int | None = None) -> Basis:
     return Basis(n_modes, s, w, C, psi, K, -md.derivative(0.0, 2)[:, 0])
 
 
-def polynomial_basis(shape_slope, n_g: int) -> Basis:
-    """A one-mode basis from a given slope function psi(s) (tests: the memo's cubic, eq 1)."""
+def one_mode_basis(psi, dpsi, n_g: int) -> Basis:
+    """A one-mode basis from a slope function psi(s) and its derivative (tests: the memo's cubic,
+    eq 1, psi = -W')."""
     s, w, C = _gauss(n_g)
     sq, wq = _gauss(64)[:2]
-    h = 1e-6
-    dpsi = lambda x: (shape_slope(x + h) - shape_slope(x - h)) / (2 * h)   # noqa: E731
     K = np.array([[np.sum(wq * dpsi(sq) ** 2)]])
-    return Basis(1, s, w, C, shape_slope(s)[:, None], K, np.array([dpsi(0.0)]))
+    return Basis(1, s, w, C, np.asarray(psi(s), dtype=float)[:, None], K, np.array([float(dpsi(0.0))]))
 
 
 def pack(case: Case, b: Basis, locked: bool = False) -> np.ndarray:

@@ -70,7 +70,7 @@ def test_one_cubic_mode_at_zero_deflection_gives_the_memos_matrices(theta):
     the memo's M of eq 3 and the bending stiffness its 3/k (Appendix): the memo's linear model is
     this model's linearisation, so eqs (12)-(13) are its frequencies."""
     case = Case(0.37, m_T=0.4, m_R=1.3)
-    b = R.polynomial_basis(lambda s: -(3 * s - 1.5 * s**2), 12)     # psi = -W'
+    b = R.one_mode_basis(lambda s: -(3 * s - 1.5 * s**2), lambda s: -(3 - 3 * s), 12)     # psi = -W'
     y = np.zeros(6)
     y[0] = theta
     M = R.mass_matrix(y, R.pack(case, b))
@@ -78,7 +78,7 @@ def test_one_cubic_mode_at_zero_deflection_gives_the_memos_matrices(theta):
     st = math.sin(theta)
     memo = np.array([[1, -I.I_tv * st, -I.I_tw], [-I.I_tv * st, I.I_vv, I.I_vw * st], [-I.I_tw, I.I_vw * st, I.I_ww]])
     assert np.allclose(M, memo, rtol=0, atol=1e-12)
-    assert b.K[0, 0] == pytest.approx(3.0, rel=1e-9)
+    assert b.K[0, 0] == pytest.approx(3.0, rel=1e-13)
     M2 = M[np.ix_([0, 2], [0, 2])] if theta == 0.0 else None
     if M2 is not None:
         K2 = np.diag([1.0, b.K[0, 0] / case.k])
