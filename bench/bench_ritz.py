@@ -6,8 +6,10 @@ threshold map computed with it, measured side by side in one run.
 
 1. k = 1, m_T = 1, fixed hub, zeta = 0.02 and 0: reference = Exudyn n_el = 64, dtau = 2.5e-4.
    The ritz level at its default N (median wall time, histories included) and every Exudyn
-   discretisation of a grid, each with its |tau_D - ref| and |w_lock - ref|; the cheapest Exudyn
-   run that agrees with the reference at least as well as ritz in both gives the ratio.
+   discretisation of a grid, each with its |tau_D - ref| and |w_lock - ref|.  Equal agreement read
+   two ways: (a) the cheapest Exudyn run at least as close to the reference as ritz in both;
+   (b) the cheapest one within ritz's own truncation error (|ritz(N) - ritz(16)|) in both, since
+   ritz's closeness in (a) may be partly a cancellation.
 2. The threshold map of ``boomdeploy reproduce`` (FULL plan: 24 cells of (m_R, m_T), its k scan
    and bisections, both criteria) with the ritz engine on 2 worker processes, no cache.
 
@@ -50,24 +52,36 @@ def one_solve(zeta, repeats):
     t_r, r = median_time(lambda: deploy(case, "ritz"), 5 * repeats)
     err = lambda d: (abs(d.tau_D - ref.tau_D), abs(d.w_lock - ref.w_lock))   # noqa: E731
     er = err(r)
+    r16 = deploy(case, "ritz", modes=16)
+    trunc = (abs(r.tau_D - r16.tau_D), abs(r.w_lock - r16.w_lock))    # ritz's own truncation in N
     print(f"\n1. k = 1, zeta = {zeta:g}: reference Exudyn (64, 2.5e-4) tau_D = {ref.tau_D:.6f}, "
           f"w_lock = {ref.w_lock:+.6f}")
+    print(f"   ritz's truncation at its N (against N = 16): tau_D {trunc[0]:.1e}, w_lock {trunc[1]:.1e}")
     print("   engine                 wall [ms]   |d tau_D|   |d w_lock|")
     print(f"   ritz N = {default_modes(case.k):<2d}            {1e3 * t_r:9.2f}   {er[0]:9.1e}   {er[1]:9.1e}")
-    best = None
+    # equal agreement, two readings: (a) as close to the reference as ritz is; (b) within ritz's own
+    # truncation error (its agreement in (a) may be partly a cancellation)
+    best = {"a": None, "b": None}
+    max_time = 0.0
     for n, dt in GRID:
         t_e, e = median_time(lambda: exudyn(case, n_el=n, dtau=dt, estimate=False), max(1, repeats // 2))
         ee = err(e) if e.locked else (float("inf"),) * 2
-        ok = ee[0] <= er[0] and ee[1] <= er[1]
+        max_time = max(max_time, t_e)
+        ok = {"a": ee[0] <= er[0] and ee[1] <= er[1], "b": ee[0] <= trunc[0] and ee[1] <= trunc[1]}
         print(f"   exudyn ({n:2d}, {dt:6.0e})      {1e3 * t_e:9.2f}   {ee[0]:9.1e}   {ee[1]:9.1e}"
-              f"{'   as good as ritz' if ok else ''}")
-        if ok and (best is None or t_e < best[0]):
-            best = (t_e, n, dt)
-    if best:
-        print(f"   cheapest Exudyn at equal agreement: ({best[1]}, {best[2]:g}) {1e3 * best[0]:.1f} ms -> "
-              f"ritz is {best[0] / t_r:.0f}x faster (targets: >= 50x, <= 10 ms)")
-    else:
-        print("   no Exudyn run on the grid agrees with the reference as well as ritz")
+              + "".join(f"   ({m})" for m in "ab" if ok[m]))
+        for m in "ab":
+            if ok[m] and (best[m] is None or t_e < best[m][0]):
+                best[m] = (t_e, n, dt)
+    for m, what in (("a", "as close to the reference as ritz"), ("b", "within ritz's truncation error")):
+        if best[m]:
+            t_e, n, dt = best[m]
+            print(f"   ({m}) cheapest Exudyn {what}: ({n}, {dt:g}) {1e3 * t_e:.1f} ms -> ritz {t_e / t_r:.0f}x "
+                  "faster (targets: >= 50x, <= 10 ms)")
+        else:
+            t_max = 1e3 * max_time
+            print(f"   ({m}) no Exudyn run on the grid is {what}: ritz is more than "
+                  f"{max_time / t_r:.0f}x faster than the dearest one ({t_max:.0f} ms)")
 
 
 def threshold_map(workers):
@@ -88,7 +102,9 @@ if __name__ == "__main__":
     p = argparse.ArgumentParser()
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--no-map", action="store_true", help="skip the threshold map")
     a = p.parse_args()
     for zeta in (0.02, 0.0):
         one_solve(zeta, a.repeats)
-    threshold_map(a.workers)
+    if not a.no_map:
+        threshold_map(a.workers)
