@@ -25,6 +25,13 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
 
 
+def _modes(text: str) -> int:
+    """argparse type of --modes: a whole number >= 1."""
+    if not text.strip().isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}")
+    return int(text)
+
+
 def _add_case_arguments(p: argparse.ArgumentParser, k_required: bool = True) -> None:
     # defaults are Case's (None here: a sweep can tell a given value from a default)
     p.add_argument("--k", type=_number, required=k_required, help="stiffness parameter k = kbar L / EI (> 0)")
@@ -61,13 +68,16 @@ FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta"}
 
 
 def _parser() -> argparse.ArgumentParser:
-    from .reduced.levels import LEVELS
+    from .reduced.levels import REGISTRY
 
+    levels = tuple(lv.name for lv in REGISTRY if not lv.printed)
     parser = _Parser(prog="boomdeploy", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = sub.add_parser("run", help="deploy one case on one model and print the result")
-    run.add_argument("--model", choices=LEVELS + ("exudyn",), default="f4",
-                     help="reduced level of the memo or the Exudyn model (default f4)")
+    run.add_argument("--model", choices=levels + ("exudyn",), default="f4",
+                     help="reduced level (the memo's, or ritz) or the Exudyn model (default f4)")
+    run.add_argument("--modes", type=_modes, help="ritz: number of modes N (default 2, 4, 8, 16 for k up to "
+                     "0.3, 2, 10, beyond: tau_D within the full model's error bar + 1e-3; docs/ritz.md)")
     _add_case_arguments(run)
     run.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS",
                      help="also solve the post-lock-up vibration for this many periods of its first mode")
@@ -85,14 +95,15 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="print one JSON object")
 
     cmp_ = sub.add_parser("compare", help="one case on several models: the error table against the first")
-    cmp_.add_argument("--models", default="f4,linear", help="comma-separated: levels, exudyn[:n_el=N:dtau=D]")
+    cmp_.add_argument("--models", default="f4,linear", help="comma-separated: levels, ritz[:modes=N], exudyn[:n_el=N:dtau=D]")
     _add_case_arguments(cmp_)
     cmp_.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS")
     cmp_.add_argument("--out", help="also write the table to this .csv or .md file")
     _add_allow_expensive(cmp_)
 
     sw = sub.add_parser("sweep", help="models over a range of one parameter; writes a CSV")
-    sw.add_argument("--models", default="f4", help="comma-separated: levels, exudyn[:n_el=N:dtau=D]")
+    sw.add_argument("--models", default="f4", help="comma-separated: levels, ritz[:modes=N], "
+                    "exudyn[:n_el=N:dtau=D]")
     sw.add_argument("--param", choices=("k", "m_T", "m_R", "zeta", "n_el"), default="k")
     grid = sw.add_mutually_exclusive_group(required=True)
     grid.add_argument("--values", help="comma-separated values of the parameter")
@@ -127,6 +138,8 @@ def _run(args) -> int:
     _check_post_lock(args.post_lock)
     from .compare.engines import ExudynEngine, ReducedEngine
 
+    if args.modes is not None and args.model != "ritz":
+        raise ParameterError(f"--modes applies to --model ritz only, not to {args.model!r}")
     if args.model == "exudyn":
         tol = {name: getattr(args, name) for name in ("tol_tau_D", "tol_w_lock") if getattr(args, name) is not None}
         engine = ExudynEngine(args.n_el, args.dtau, args.post_lock, tau_max=args.tau_max,
@@ -138,7 +151,7 @@ def _run(args) -> int:
         if given:
             raise ParameterError(f"{', '.join(given)}: only for --model exudyn, not the reduced level "
                                  f"{args.model!r}")
-        engine = ReducedEngine(args.model, args.post_lock, tau_max=args.tau_max)
+        engine = ReducedEngine(args.model, args.post_lock, tau_max=args.tau_max, modes=args.modes)
     summary = engine(case).summary()
     if args.json:
         print(json.dumps(summary, indent=2))

@@ -1,20 +1,37 @@
-"""The reduced-level engine: deploy one case on one level of the memo's equations, and with
-``post_lock_periods`` the post-lock-up modal solution (eq 14) after it (``boomdeploy.reduced.deploy``).
+"""The reduced-level engine: deploy one case on one level (``boomdeploy.reduced.deploy``), and with
+``post_lock_periods`` the post-lock-up phase after it: eq 14 by modal superposition for the
+derived levels, the same N-mode model with the root locked for ``ritz``.
 """
 from __future__ import annotations
 
 import dataclasses
 
-from ..case import Case
-from ..result import Deployment, Errors
-from ..result import check_periods
+from ..case import Case, ParameterError
+from ..result import Deployment, Errors, check_periods
+from . import levels
 from .postlock import DEFAULT_N_MODES, LockState, post_lock
-from .solve import Tolerances
-from .solve import deploy as _deploy_phase
+
+_DEFAULT = object()      # n_modes not given: postlock.DEFAULT_N_MODES (None means "to a tolerance")
+
+
+def default_tolerances(name: str):
+    """A level's own integration settings (reduced.Tolerances)."""
+    if levels.level(name).equations == "ritz":
+        from .ritz import TOLERANCES
+
+        return TOLERANCES
+    from .solve import Tolerances
+
+    return Tolerances()
+
+
+def check_level(name: str) -> str:
+    """A level's name, or a ParameterError listing the known ones."""
+    return levels.level(name).name
 
 
 def lock_state(result: Deployment) -> LockState:
-    """The post-lock-up initial state of a locked reduced-level result.
+    """The post-lock-up initial state (eq 14) of a locked result of a derived level.
 
     The axial tip displacement is u = -(3/5) w^2 (eq 2) at the inextensible level f4; the
     other levels keep U = 0."""
@@ -24,16 +41,33 @@ def lock_state(result: Deployment) -> LockState:
 
 
 def deploy(case: Case, level: str = "f4", *, post_lock_periods: float | None = None,
-           n_modes: int | None = DEFAULT_N_MODES, tol: Tolerances = Tolerances()) -> Deployment:
+           n_modes=_DEFAULT, modes: int | None = None, tol=None) -> Deployment:
     """Deploy ``case`` on one reduced level; with ``post_lock_periods`` also the root moment after
-    lock-up over that many periods of the locked boom's first mode (eq 14).  ``level="rigid"``
-    with post-lock is the memo's "rigid deployment, then flexible" variant (fig 9, dashed)."""
+    lock-up over that many periods of the locked boom's first mode.
+
+    Derived levels: the post-lock-up phase is eq 14 by modal superposition with ``n_modes`` modes
+    (default postlock.DEFAULT_N_MODES; None: as many as its tolerance needs); ``level="rigid"``
+    with post-lock is the memo's "rigid deployment, then flexible" variant (fig 9, dashed).
+    ``ritz``: ``modes`` = N (default ritz.default_modes(k)), and the post-lock-up phase is the same
+    N-mode model with the root locked.  ``tol``: reduced.Tolerances (default: the level's own)."""
+    lv = levels.level(level)
     if post_lock_periods is not None:
         check_periods("post_lock_periods", post_lock_periods)    # before the deployment, not after
-    result = _deploy_phase(case, level, tol)
+    if lv.equations == "ritz":
+        from . import ritz
+
+        if n_modes is not _DEFAULT:
+            raise ParameterError("n_modes sets eq 14's modal series of the derived levels; the ritz level "
+                                 "takes modes")
+        return ritz.deploy(case, modes, post_lock_periods=post_lock_periods, tol=tol or default_tolerances("ritz"))
+    levels.check_modes(lv.name, modes)
+    from .solve import deploy as _deploy_phase
+
+    result = _deploy_phase(case, lv.name, tol or default_tolerances(lv.name))
     if post_lock_periods is None or not result.locked:
         return result
-    pl = post_lock(case, lock_state(result), n_modes=n_modes, periods=post_lock_periods)
+    pl = post_lock(case, lock_state(result), n_modes=DEFAULT_N_MODES if n_modes is _DEFAULT else n_modes,
+                   periods=post_lock_periods)
     # the deployment's integration error (rtol 1e-10) is far below what is shown; the modal
     # truncation of the peak is the one estimated error
     errors = Errors(M_R_peak=pl.info["M_R_peak_error"],

@@ -126,4 +126,4 @@ def test_run_f4_imports_only_what_it_uses():
 def test_level_names_agree_with_the_generated_module():
     from boomdeploy.reduced import _generated, levels
 
-    assert (levels.LEVELS, levels.PRINTED) == (_generated.LEVELS, _generated.PRINTED)
+    assert (levels.DERIVED, levels.PRINTED) == (_generated.LEVELS, _generated.PRINTED)
