@@ -56,6 +56,8 @@ nav:
   - Gallery: gallery/index.md
   - Errata: errata.md
   - The Exudyn model: models.md
+  - The reference table: reference.md
+  - The ritz level: ritz.md
   - Plugging in an engine: engines.md
   - Performance: performance.md
   - Reliability: reliability.md

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..case import Case
+from ..case import Case, ParameterError
 from ..provenance import stamp
 from ..result import QUANTITIES, Caveat, Concern, Deployment, Errors, Histories, Status
 
@@ -148,7 +148,7 @@ def _from_row(name: str, row: dict) -> ReferenceCase:
     hist = None if h is None else Histories(*(np.asarray(h[f]) for f in ("tau", "theta", "v", "w")))
     e = row.get("errors") or {}
     return ReferenceCase(
-        name=name, case=Case.from_dict(row["case"]), post_lock_periods=row["info"]["post_lock_periods"],
+        name=name, case=Case.from_dict(row), post_lock_periods=row["info"]["post_lock_periods"],
         status=Status(row["status"]), **{q: _num(row.get(q)) for q in QUANTITIES},
         errors=Errors(**{q: _num(e.get(q)) for q in QUANTITIES}, method=e.get("method", "")),
         warnings=tuple(Caveat(Concern(w["kind"]), w["message"], _num(w["tau"]), _num(w["margin"]))
@@ -169,19 +169,26 @@ def load(path: str | Path | None = None) -> tuple[ReferenceCase, ...]:
 
 
 def build(out: str | Path, *, workers: int | None = None, cache_dir: str | Path | None = ".boomdeploy-cache",
-          progress: bool = True) -> Path:
-    """Compute the table (CASES x ReferenceEngine) and write it to ``out`` with its provenance."""
+          progress: bool = True, only: tuple[str, ...] = ()) -> Path:
+    """Compute the table (CASES x ReferenceEngine) and write it to ``out`` with its provenance.
+    ``only``: recompute just these cases and keep the other rows of the existing ``out``; every
+    row keeps its own engine key (package version and source hash) and provenance."""
     from .files import atomic_write
     from .sweep import sweep
 
-    engine = ReferenceEngine()
-    res = sweep([engine], [c for _, c in CASES], cache_dir=cache_dir, workers=workers, progress=progress)
-    doc = {"what": "boomdeploy reference table: converged Exudyn answers with error bars",
-           "method": __doc__.split("Method.")[1].strip(), "engine_key": engine.key,
-           "command": "python -m boomdeploy.compare.reference", "provenance": stamp(),
-           "cases": [{"name": name, "result": {k: v for k, v in row.items() if k != "provenance"}}
-                     for (name, _), row in zip(CASES, res.rows)]}
+    unknown = set(only) - {name for name, _ in CASES}
+    if unknown:
+        raise ParameterError(f"--only: unknown reference case(s) {sorted(unknown)}")
     out = Path(out)
+    old = {c["name"]: c for c in json.loads(out.read_text())["cases"]} if only else {}
+    todo = [(name, c) for name, c in CASES if not only or name in only]
+    engine = ReferenceEngine()
+    res = sweep([engine], [c for _, c in todo], cache_dir=cache_dir, workers=workers, progress=progress)
+    new = {name: {"name": name, "result": row} for (name, _), row in zip(todo, res.rows)}
+    doc = {"what": "boomdeploy reference table: converged Exudyn answers with error bars",
+           "method": __doc__.split("Method.")[1].strip(),
+           "command": "python -m boomdeploy.compare.reference" + (f" --only {','.join(only)}" if only else ""),
+           "provenance": stamp(), "cases": [new.get(name) or old[name] for name, _ in CASES]}
     atomic_write(out, json.dumps(doc, indent=1, sort_keys=True) + "\n")
     return out
 
@@ -213,8 +220,9 @@ def main(argv=None) -> int:
     p.add_argument("--workers", type=int, help="local processes (default: all cores)")
     p.add_argument("--cache", default=".boomdeploy-cache", help="cache folder")
     p.add_argument("--markdown", help="also write the table as Markdown to this file (docs/reference.md's table)")
+    p.add_argument("--only", default="", help="comma-separated case names: recompute only these rows")
     a = p.parse_args(argv)
-    out = build(a.out, workers=a.workers, cache_dir=a.cache)
+    out = build(a.out, workers=a.workers, cache_dir=a.cache, only=tuple(filter(None, a.only.split(","))))
     print(f"wrote {out}")
     if a.markdown:
         Path(a.markdown).write_text(markdown(load(out)))

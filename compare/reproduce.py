@@ -32,7 +32,7 @@ from .engines import ExudynEngine, ReducedEngine
 from .files import atomic_write, write_table
 from .progress import Progress
 from .sweep import sweep
-from . import figures
+from . import figures, reference
 
 INF = math.inf
 
@@ -183,16 +183,21 @@ def do_figs56(run: Run, red, exu):
     band_w_signed = _band(exu, keys, ks, "w_lock")
     band_w = (band_w_signed[0], *np.sort(np.abs(np.array(band_w_signed[1:3])), axis=0), np.abs(band_w_signed[3]))
     rig = (math.pi / 2, r"rigid boom, $\pi/2$")
+    refs = [r for r in reference.load() if r.case == Case(r.case.k)]      # m_T = 1, fixed hub, undamped
+    ref_points = {q: (np.array([r.case.k for r in refs]), np.array([abs(r.value(q)) for r in refs]),
+                      np.array([getattr(r.errors, q) for r in refs])) for q in ("tau_D", "w_lock")}
     run.save(figures.curves_vs_k("Fig. 5a  Deployment time: exact, linear, $f_4$", r"$\tau_D$", ks,
-                                 {m: td[m] for m in ("linear", "f4")}, band=band_t, hline=rig),
-             "fig5a_tau_D", "Fig. 5a: tau_D against k, Exudyn (band: spread over the discretisations) "
+                                 {m: td[m] for m in ("linear", "f4")}, band=band_t, hline=rig,
+                                 points=ref_points["tau_D"]),
+             "fig5a_tau_D", "Fig. 5a: tau_D against k, Exudyn (band: spread over the discretisations; circles: the "
+             "reference table with its error bars) "
              "against the linear and f4 levels (m_T = 1, m_R = inf)")
     run.save(figures.curves_vs_k("Fig. 5b  Deployment time: levels $f_1$..$f_4$", r"$\tau_D$", ks,
                                  {m: td[m] for m in ("f1", "f2", "f3", "f4")}, hline=rig),
              "fig5b_tau_D_levels", "Fig. 5b: tau_D against k for f1..f4 (f1 missing where it blows up)")
     run.save(figures.curves_vs_k("Fig. 6a  Tip deflection at lock-up: exact, linear, $f_4$", r"$|w/L|$ at $\tau_D$",
                                  ks, {m: wl[m] for m in ("linear", "f4")}, band=band_w,
-                                 hline=(1.0, "w = L")), "fig6a_w_lock",
+                                 hline=(1.0, "w = L"), points=ref_points["w_lock"]), "fig6a_w_lock",
              "Fig. 6a: |w/L| at lock-up against k: Exudyn band, linear, f4")
     run.save(figures.curves_vs_k("Fig. 6b  Tip deflection at lock-up: levels $f_1$..$f_4$", r"$|w/L|$ at $\tau_D$",
                                  ks, {m: wl[m] for m in ("f1", "f2", "f3", "f4")}, logy=True),

@@ -270,7 +270,11 @@ def locked_frequency(s: B.Spec) -> float:
     """First natural frequency (per tau) of the locked half model, straight along +x at rest.
 
     A property of the locked structure alone (the same for the half and the full model), used as
-    the unit of the post-lock-up window.  Rigid-body modes (a free hub) are left out.
+    the unit of the post-lock-up window.  The rigid-body mode of a free hub (the half model's hub
+    translates along y) is left out by count, not by a threshold: its computed frequency is
+    round-off, sqrt(eps |K|/|M|), which grows with the mesh and the axial stiffness and passed a
+    threshold of 1e-3 of the beam scale at n_el = 64 (0.004 at k = 0.1, m_R = 1, where the first
+    mode is 8.13), which made the window 2000x too long.
     """
     twin = B.build_model(replace(s, full=False, spring_law=None, latch=B.Latch()))
     q = np.zeros(twin.mbs.systemData.ODE2Size())
@@ -282,8 +286,8 @@ def locked_frequency(s: B.Spec) -> float:
     ss = settings(1.0, 0.0, 1.0, 0.8)
     M, K = twin.mbs.ComputeLinearizedSystem(ss, projectIntoConstraintNullspace=True)[:2]
     omega = np.sqrt(np.abs(eigh(0.5 * (K + K.T), 0.5 * (M + M.T), eigvals_only=True)))
-    scale = math.sqrt(s.units.EI / (s.units.m_boom * s.units.L**3))   # beam frequency scale
-    return float(omega[omega > 1e-3 * scale][0])
+    rigid_modes = 0 if math.isinf(s.units.m_hub) else 1
+    return float(np.sort(omega)[rigid_modes])
 
 
 def post_lock(model: B.Model, tau_D: float, periods: float, dtau: float, spectral_radius: float,

@@ -8,12 +8,59 @@ import pytest
 
 from boomdeploy import Case, Concern, ParameterError, Status
 from boomdeploy.cli import main
+from boomdeploy.compare.reference import CASES, load
 from boomdeploy.models import Accuracy, axial_factor_for, deploy
 from boomdeploy.reduced import deploy as reduced_deploy
 from boomdeploy.reduced import derivation as D
 from boomdeploy.reduced.solve import y_momentum
 
+REFERENCE = load()
 TARGET = Accuracy()
+
+
+def test_reference_table_is_the_documented_benchmark_set():
+    assert [r.name for r in REFERENCE] == [name for name, _ in CASES]
+    assert all(r.case == c for r, (_, c) in zip(REFERENCE, CASES))
+    assert 25 <= len(REFERENCE) <= 35
+    assert {r.case.zeta for r in REFERENCE} == {0.0, 0.02}
+    assert any(r.case.fixed_hub for r in REFERENCE) and any(not r.case.fixed_hub for r in REFERENCE)
+    damped = [r for r in REFERENCE if r.case.zeta > 0]
+    assert all(r.status is Status.LOCKED for r in REFERENCE)
+    # a converged reference: the damped cases' bars are well inside the defaults' target
+    assert all(r.errors.tau_D < TARGET.tau_D / 2 and r.errors.w_lock < TARGET.w_lock / 2 for r in damped)
+    assert all(len(r.histories.tau) > 100 and r.histories.theta[-1] == pytest.approx(math.pi / 2, abs=1e-3)
+               for r in REFERENCE)
+
+
+@pytest.mark.parametrize("ref", [r for r in REFERENCE if r.case.zeta > 0], ids=lambda r: r.name)
+def test_damped_defaults_are_converged_and_their_bars_bound_the_error(ref):
+    """Issue 11: with no discretisation given, within 1e-3 in tau_D and 2e-3 in w_lock of the
+    converged value (up to the reference's own bar), and the stated bars cover the difference."""
+    d = deploy(ref.case)
+    assert d.locked and d.errors is not None
+    for q, target in (("tau_D", TARGET.tau_D), ("w_lock", TARGET.w_lock)):
+        diff = abs(getattr(d, q) - ref.value(q))
+        bar_ref = getattr(ref.errors, q)
+        assert diff <= target + bar_ref, q
+        assert diff <= getattr(d.errors, q) + bar_ref, q
+    assert not [w for w in d.warnings if w.kind is Concern.ERROR_BAR]
+
+
+UNDAMPED = ("fixed-mT1-k0.1-z0", "fixed-mT1-k3-z0", "free-mR1-mT1-k1-z0")   # a cheap sample of them
+
+
+@pytest.mark.parametrize("ref", [r for r in REFERENCE if r.name in UNDAMPED], ids=lambda r: r.name)
+def test_undamped_defaults_are_within_target_or_say_so(ref):
+    d = deploy(ref.case)
+    assert d.locked
+    within = all(abs(getattr(d, q) - ref.value(q)) <= t + getattr(ref.errors, q)
+                 for q, t in (("tau_D", TARGET.tau_D), ("w_lock", TARGET.w_lock)))
+    flagged = any(w.kind in (Concern.ERROR_BAR, Concern.FRAGILE_PASSAGE) for w in d.warnings)
+    assert within or flagged
+    # the bars cover the difference, or the passage is flagged fragile (two discretisations can
+    # agree on an early crossing that finer ones miss)
+    fragile = any(w.kind is Concern.FRAGILE_PASSAGE for w in d.warnings) or ref.fragile
+    assert abs(d.tau_D - ref.tau_D) <= d.errors.tau_D + ref.errors.tau_D or fragile
 
 
 def test_fixed_discretisation_has_a_companion_and_no_estimate_has_none():

@@ -273,3 +273,17 @@ def test_newton_tolerance_is_converged(k, monkeypatch):
     monkeypatch.setattr(run, "_NEWTON_RTOL", run._NEWTON_RTOL / 100)
     b = deploy(case, n_el=8, dtau=1e-3)
     assert abs(a.tau_D - b.tau_D) < 1e-6 and abs(a.w_lock - b.w_lock) < 1e-6
+
+
+@pytest.mark.parametrize("m_R", [math.inf, 1.0])
+def test_locked_frequency_is_the_beam_modes_on_fine_meshes_too(m_R):
+    """The unit of the post-lock window: the first flexible frequency of the locked boom, equal to
+    eq 14's first mode (reduced/postlock.py), on every mesh.  The free hub's rigid translation
+    has a round-off frequency that passed a threshold at n_el = 64 (0.004 against 8.13): it is
+    left out by count."""
+    from boomdeploy.reduced import postlock
+
+    case = Case(k=0.1, m_R=m_R)
+    exact = postlock.modes(case, 3).omega_1
+    for n in (16, 64, 128):
+        assert run.locked_frequency(spec(case, n_el=n)) == pytest.approx(exact, rel=1e-5), n
