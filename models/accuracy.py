@@ -104,7 +104,7 @@ def errors(fine: Deployment, coarse: Deployment, d: Discretisation) -> Errors:
 
 def resolved(case: Case, s: B.Spec) -> bool:
     """Whether the driving torque stands RESOLUTION times above the elastic forces' round-off."""
-    return case.k * math.pi / 2 >= RESOLUTION * R.residual_floor(s)
+    return case.k * math.pi / 2 >= RESOLUTION * R.residual_floor(B.scenario_of(s))
 
 
 def deploy(case: Case, *, n_el: int | None = None, dtau: float | None = None, tol: Accuracy = Accuracy(),

@@ -1,4 +1,4 @@
-"""Builder of the Exudyn model: booms of ANCF cable elements on a hub, root spring, latch.
+"""The memo's case as a Scenario: booms of ANCF cable elements on a hub, root spring, latch.
 
 Scaled units (``units``): L = 1, EI = 1, kbar = k, and the boom mass chosen so that
 omega_p = 1 (memo eq 5), so Exudyn's time *is* tau and every length is already over L.
@@ -7,30 +7,21 @@ Geometry is the memo's (eqs A4-A5): boom A starts along +y and its root turns fr
 +x by theta, root tangent e1 = (sin th, cos th), transverse e2 = (-cos th, sin th).  The full
 model adds boom B, the mirror image about the y axis (it opens towards -x).
 
-Exudyn conventions used here (checked by tests/test_models.py):
-- a ``MarkerNodeRigid`` on the root ``NodePoint2DSlope1`` has the orientation of the root slope,
-  angle alpha = atan2(slope_y, slope_x) counter-clockwise from +x, so alpha = pi/2 - theta;
-- ``ObjectConnectorTorsionalSpringDamper`` with offset 0 gives the moment -kbar alpha - c alpha_dot
-  about +z, i.e. T = kbar (pi/2 - theta) - c theta_dot in the theta sense: the spring is preloaded
-  by pi/2 at tau = 0 and neutral at lock-up, as in the memo.
+The spring T = kbar (pi/2 - theta) - c theta_dot is preloaded by pi/2 at tau = 0 and neutral at
+lock-up, as in the memo.  ``build_model`` assembles the Spec's Scenario (models/assembly.py).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
-import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import (CoordinateConstraint, MarkerBodyRigid, MarkerNodeCoordinate,
-                                  MarkerNodeRigid, NodePoint2DSlope1, NodePointGround,
-                                  NodeRigidBody2D, ObjectANCFCable2D, ObjectConnectorTorsionalSpringDamper,
-                                  ObjectGenericODE2, ObjectGround, ObjectJointGeneric, ObjectRigidBody2D,
-                                  SensorBody, SensorNode, SensorObject)
 
+from boomdeploy import scenario as S
 from boomdeploy.case import Case, ParameterError
 
-_RZ_PI = np.diag([-1.0, -1.0, 1.0])   # frame of boom B: its lock direction is -x
+from .assembly import Model, assemble
 
 
 @dataclass(frozen=True)
@@ -139,166 +130,41 @@ def check(s: Spec) -> None:
         raise ParameterError(f"latch damping must be >= 0, got {s.latch.damping!r}")
 
 
-@dataclass
-class Boom:
-    """Item numbers of one boom in the Exudyn system; ``side`` +1 opens to +x, -1 to -x."""
-
-    side: int
-    nodes: list
-    elements: list
-    spring: int
-    lock: int            # JointGeneric on the root rotation (rigid latch) or spring-damper
-    root_marker: int
-    sensors: dict        # name -> sensor number (stored internally, every step)
+def memo_scenario(case: Case, *, tau_max: float = 10.0, **options) -> S.Scenario:
+    """The memo's case as a Scenario (options: Spec fields, as ``spec``)."""
+    return scenario_of(spec(case, **options), tau_max=tau_max)
 
 
-@dataclass
-class Model:
-    """An assembled Exudyn system plus the item numbers the runner reads."""
+def scenario_of(s: Spec, tau_max: float = 10.0) -> S.Scenario:
+    """The Scenario of a builder Spec: boom A along +y turning clockwise to +x, in the full model
+    boom B its mirror image (counter-clockwise to -x), both locking at pi/2 relative to the hub;
+    the half model's hub guided along y, the full model's free (mass 2 mbar_R, inertia of a disc
+    of radius hub_radius L); the run ends at lock-up or tau_max."""
+    check(s)
+    u = s.units
+    if math.isinf(u.m_hub):
+        hub = S.FixedHub()
+    elif s.full:
+        hub = S.FreeHub(mass=2.0 * u.m_hub, inertia=0.5 * 2.0 * u.m_hub * (s.hub_radius * u.L) ** 2)
+    else:
+        hub = S.GuidedHub(mass=u.m_hub, direction=(0.0, 1.0))
+    if s.spring_law is None:
+        drive = S.SpringDrive(stiffness=u.kbar, damping=u.c)
+    else:
+        law = s.spring_law
 
-    spec: Spec
-    SC: object
-    mbs: object
-    booms: list
-    hub_node: int | None     # None: fixed hub (ground)
-    hub_y_index: int | None  # index of the hub's y in the ODE2 vector
-
-    @property
-    def boom(self) -> Boom:
-        return self.booms[0]
-
-    def coordinates(self, configuration=exu.ConfigurationType.Current):
-        sd = self.mbs.systemData
-        return (sd.GetODE2Coordinates(configuration=configuration),
-                sd.GetODE2Coordinates_t(configuration=configuration))
-
-    def set_initial(self, q, v) -> None:
-        """Start state of the next solve; also the current one, where Exudyn linearizes."""
-        sd = self.mbs.systemData
-        for c in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
-            sd.SetODE2Coordinates(q, configuration=c)
-            sd.SetODE2Coordinates_t(v, configuration=c)
-
-    def node_indices(self, node: int) -> np.ndarray:
-        return np.asarray(self.mbs.systemData.GetNodeLTGODE2(node))
-
-    def outputs(self, q, v):
-        """theta, dtheta/dtau, v/L, w/L of boom A from ODE2 coordinates q and velocities v."""
-        b = self.boom
-        i0, it = self.node_indices(b.nodes[0]), self.node_indices(b.nodes[-1])
-        return kinematics(b.side, q[i0], v[i0], q[it], self.spec.units.L)
-
-    def set_deployed(self, locked: bool) -> None:
-        """Switch between the deployment (spring on, lock off) and locked configurations."""
-        for b in self.booms:
-            self.mbs.SetObjectParameter(b.spring, "activeConnector", not locked)
-            self.mbs.SetObjectParameter(b.lock, "activeConnector", locked)
-
-
-def kinematics(side, q_root, v_root, q_tip, L):
-    """Memo outputs from the root and tip node coordinates of one boom (reference along +y).
-
-    theta = atan2(side sx, sy); dtheta/dtau from the slope rates; v = root y displacement;
-    w = (r_tip - r_root) . e2(theta), e2 = (-side cos th, sin th) (memo eq A4-A5 with s = 1).
-    """
-    sx, sy = q_root[2], 1.0 + q_root[3]
-    theta = math.atan2(side * sx, sy)
-    theta_dot = side * (sy * v_root[2] - sx * v_root[3]) / (sx * sx + sy * sy)
-    dx = q_tip[0] - q_root[0]
-    dy = L + q_tip[1] - q_root[1]
-    w = -side * math.cos(theta) * dx + math.sin(theta) * dy
-    return theta, theta_dot, q_root[1] / L, w / L
+        def spring_law(theta, theta_dot, t):
+            return law(theta, theta_dot)
+        spring_law.__name__ = getattr(law, "__name__", "spring_law")
+        drive = S.LawDrive(law=spring_law)
+    latch = S.RigidLatch() if s.latch.rigid else S.SpringLatch(s.latch.stiffness, s.latch.damping)
+    boom = S.Boom(length=u.L, EI=u.EI, mass_per_length=u.m_boom / u.L, tip_mass=u.m_tip,
+                  EA=s.axial_factor * u.EI / u.L**2, direction=(0.0, 1.0), sense=-1, drive=drive,
+                  lock_angle=math.pi / 2, latch=latch, n_el=int(s.n_el), name="A")
+    booms = (boom, replace(boom, sense=1, name="B")) if s.full else (boom,)
+    return S.Scenario(hub=hub, booms=booms, end=S.End(time=tau_max, event="all-locked"), name="memo")
 
 
 def build_model(s: Spec) -> Model:
     """Assemble the half (or full) model of Spec ``s`` in the undeformed start state."""
-    check(s)
-    u = s.units
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    ground = mbs.AddObject(ObjectGround())
-    ground_node = mbs.AddNode(NodePointGround())
-    ground_coord = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
-
-    def fix(marker):
-        mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, marker]))
-
-    if math.isinf(u.m_hub):
-        hub_node = None
-        hub_coords = [ground_coord, ground_coord]
-        hub_rigid = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground))
-    else:
-        # The full model carries both half hubs; its hub is free in x, y and rotation.
-        m_hub = 2.0 * u.m_hub if s.full else u.m_hub
-        hub_node = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0]))
-        mbs.AddObject(ObjectRigidBody2D(nodeNumber=hub_node, mass=m_hub,
-                                        inertia=0.5 * m_hub * (s.hub_radius * u.L) ** 2))
-        hub_coords = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=c))
-                      for c in (0, 1)]
-        hub_rigid = mbs.AddMarker(MarkerNodeRigid(nodeNumber=hub_node))
-        if not s.full:   # the symmetric half: hub guided along y (memo fig 1b)
-            fix(hub_coords[0])
-            fix(mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=2)))
-
-    booms = [_add_boom(mbs, s, side, hub_coords, hub_rigid) for side in ((1, -1) if s.full else (1,))]
-    mbs.Assemble()
-    hub_y = None if hub_node is None else int(mbs.systemData.GetNodeLTGODE2(hub_node)[1])
-    model = Model(spec=s, SC=SC, mbs=mbs, booms=booms, hub_node=hub_node, hub_y_index=hub_y)
-    return model
-
-
-def _add_boom(mbs, s: Spec, side: int, hub_coords, hub_rigid) -> Boom:
-    u = s.units
-    h = u.L / s.n_el
-    nodes = [mbs.AddNode(NodePoint2DSlope1(referenceCoordinates=[0.0, i * h, 0.0, 1.0]))
-             for i in range(s.n_el + 1)]
-    elements = [mbs.AddObject(ObjectANCFCable2D(
-        nodeNumbers=[nodes[i], nodes[i + 1]], length=h, massPerLength=u.m_boom / u.L,
-        bendingStiffness=u.EI, axialStiffness=s.axial_factor * u.EI / u.L**2))
-        for i in range(s.n_el)]
-    if u.m_tip > 0:   # point mass on the tip node's position coordinates (constant mass matrix)
-        M = np.diag([u.m_tip, u.m_tip, 0.0, 0.0])
-        mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[-1]], massMatrix=M,
-                                        stiffnessMatrix=np.zeros((4, 4)), dampingMatrix=np.zeros((4, 4))))
-    for c in (0, 1):  # the root pin
-        root_c = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nodes[0], coordinate=c))
-        mbs.AddObject(CoordinateConstraint(markerNumbers=[hub_coords[c], root_c]))
-    root = mbs.AddMarker(MarkerNodeRigid(nodeNumber=nodes[0]))
-    frame = np.eye(3) if side == 1 else _RZ_PI
-    spring = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-        markerNumbers=[hub_rigid, root], rotationMarker0=frame, stiffness=u.kbar, damping=u.c,
-        **_spring_law(s.spring_law, side)))
-    if s.latch.rigid:
-        lock = mbs.AddObject(ObjectJointGeneric(markerNumbers=[hub_rigid, root], rotationMarker0=frame,
-                                                constrainedAxes=[0, 0, 0, 0, 0, 1], activeConnector=False))
-    else:
-        lock = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-            markerNumbers=[hub_rigid, root], rotationMarker0=frame, stiffness=s.latch.stiffness,
-            damping=s.latch.damping, activeConnector=False))
-    def sensor(**kw):
-        return mbs.AddSensor(kw.pop("item")(storeInternal=True, writeToFile=False, **kw))
-
-    Out = exu.OutputVariableType
-    sensors = {"root": sensor(item=SensorNode, nodeNumber=nodes[0], outputVariableType=Out.Coordinates),
-               "root_t": sensor(item=SensorNode, nodeNumber=nodes[0], outputVariableType=Out.Coordinates_t),
-               "tip": sensor(item=SensorNode, nodeNumber=nodes[-1], outputVariableType=Out.Coordinates),
-               "curvature": sensor(item=SensorBody, bodyNumber=elements[0], localPosition=[0.0, 0.0, 0.0],
-                                   outputVariableType=Out.CurvatureLocal),
-               "lock": sensor(item=SensorObject, objectNumber=lock,
-                              outputVariableType=Out.TorqueLocal)}
-    return Boom(side=side, nodes=nodes, elements=elements, spring=spring, lock=lock, root_marker=root,
-                sensors=sensors)
-
-
-def _spring_law(law, side):
-    """A user spring law T(theta, theta_dot) as Exudyn's torque user function (Python, slow)."""
-    if law is None:
-        return {}
-
-    def torque(mbs, t, itemIndex, rotation, angularVelocity, stiffness, damping, offset):
-        # Exudyn's relative angle is side * (pi/2 - theta); it expects the restoring torque
-        # stiffness * angle + damping * rate, which is side * T(theta, theta_dot).
-        theta, theta_dot = math.pi / 2 - side * rotation, -side * angularVelocity
-        return side * float(law(theta, theta_dot))
-
-    return {"springTorqueUserFunction": torque}
+    return assemble(scenario_of(s), spec=s)

@@ -18,17 +18,19 @@ import signal
 import threading
 import time
 from contextlib import contextmanager
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import exudyn as exu
 import numpy as np
 from scipy.linalg import eigh
 from scipy.optimize import brentq
 
+from boomdeploy import scenario as S
 from boomdeploy.case import Case, ParameterError, positive, real
 from boomdeploy.result import (Deployment, Failure, Histories, PostLock, RunFailure, Status, check_lock_rate,
                                check_periods, fragile_passage)
 
+from . import assembly as A
 from . import build as B
 
 _BLOW_UP = 1e3          # |coordinate| / L beyond which the motion has blown up
@@ -46,27 +48,26 @@ COST_LIMIT = 5e7        # element-steps beyond which a run needs allow_expensive
 MAX_STEPS = 2**31 - 1   # Exudyn counts steps in a 32-bit int: more wrap round to nonsense times
 
 
-def residual_floor(s: B.Spec) -> float:
+def residual_floor(sc: S.Scenario) -> float:
     """Round-off floor of Exudyn's Newton residual (2-norm of the ODE2 forces), scaled units.
 
     The axial terms of the cable residual are EA/h times coordinates of size L, so their
     rounding error is ~ eps EA/h L per coordinate, ~ eps EA/h L sqrt(n) in the 2-norm
-    (n coordinates).  With EA = 1e5 EI/L^2 and n_el = 64 that is ~2e-8 (measured stagnation:
-    ~5e-9), far above Exudyn's absolute tolerance 1e-10, while the driving spring torque is
-    k pi/2 (0.016 for k = 0.01), so 1e-8 of it is below the floor too: Newton stagnates and
-    fails after 25 iterations.  This floor is the scale for the absolute tolerance.
+    (n coordinates; the stiffest boom counts).  With EA = 1e5 EI/L^2 and n_el = 64 that is ~2e-8
+    (measured stagnation: ~5e-9), far above Exudyn's absolute tolerance 1e-10, while the driving
+    spring torque is k pi/2 (0.016 for k = 0.01), so 1e-8 of it is below the floor too: Newton
+    stagnates and fails after 25 iterations.  This floor is the scale for the absolute tolerance.
     """
-    u = s.units
-    n = 4 * (s.n_el + 1) * (2 if s.full else 1)
-    EA, h = s.axial_factor * u.EI / u.L**2, u.L / s.n_el
-    return float(np.finfo(float).eps * EA / h * u.L * math.sqrt(n))
+    n = sum(4 * (b.n_el + 1) for b in sc.booms)
+    return float(max(np.finfo(float).eps * A.axial_stiffness(b) / (b.length / b.n_el) * b.length * math.sqrt(n)
+                     for b in sc.booms))
 
 
 def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
-             spec: B.Spec | None = None, from_rest: bool = False) -> exu.SimulationSettings:
+             scenario: S.Scenario | None = None, from_rest: bool = False) -> exu.SimulationSettings:
     """Generalized-alpha settings with fixed steps, no files, sensors recorded at every step.
 
-    spec: scales the Newton absolute tolerance to the residual's round-off floor (see
+    scenario: scales the Newton absolute tolerance to the residual's round-off floor (see
     ``residual_floor``); from_rest: the start of deployment, where the initial accelerations
     are not computed (a_0 = 0, see docs/models.md): the preload torque k pi/2, applied suddenly
     to the root slope coordinates, gives them accelerations growing like n_el^3 (slope
@@ -85,8 +86,8 @@ def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = not from_rest
     ti.newton.relativeTolerance = _NEWTON_RTOL
-    ti.newton.absoluteTolerance = _NEWTON_ATOL if spec is None else \
-        max(_NEWTON_ATOL, _FLOOR_FACTOR * residual_floor(spec))
+    ti.newton.absoluteTolerance = _NEWTON_ATOL if scenario is None else \
+        max(_NEWTON_ATOL, _FLOOR_FACTOR * residual_floor(scenario))
     # Fixed steps dtau.  Only where Newton truly diverges (e.g. the first step at k = 100, zeta = 0,
     # n_el = 64, dtau = 2e-3: the root element turns too far in one step) Exudyn halves that step,
     # at most _MAX_HALVINGS times, then fails; the runs count such steps (info["reduced_steps"]).
@@ -141,9 +142,13 @@ def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
         except Exception as err:   # Exudyn raises on singular Jacobians and similar
             if sigint.count:
                 raise KeyboardInterrupt from None
+            if model.law_error() is not None:
+                raise model.law_error() from None
             raise RunFailure(Failure.SOLVER, f"Exudyn solver raised: {err}".strip()) from None
     if sigint.count:
         raise KeyboardInterrupt
+    if model.law_error() is not None:   # a drive law that failed inside Exudyn: bad input, named
+        raise model.law_error()
     if not ok:
         raise RunFailure(Failure.SOLVER, f"Exudyn solver failed at tau = {model.mbs.systemData.GetTime():.6g}: "
                                          f"{solver.GetErrorString()}".strip())
@@ -188,24 +193,54 @@ class StepWatch:
                 f"{time.perf_counter() - self.start:.0f} s")
 
 
-def _sensor(model, name):
-    return model.mbs.GetSensorStoredData(model.boom.sensors[name])
+SIMULTANEOUS = 1e-9
+"""rad: booms this close to their lock angle when the first one locks latch at the same instant
+(the two booms of the symmetric full model reach pi/2 together to round-off)."""
 
 
-def _histories(model: B.Model, tau0: float) -> Histories:
-    """theta, v/L, w/L of boom A from the sensors of the last solve (tau shifted to start at tau0)."""
-    b = model.boom
-    root, root_t, tip = (_sensor(model, n) for n in ("root", "root_t", "tip"))
-    out = np.array([B.kinematics(b.side, r[1:], rt[1:], t[1:], model.spec.units.L)
-                    for r, rt, t in zip(root, root_t, tip)])
-    tau = tau0 + root[:, 0] - root[0, 0]
-    return Histories(tau=tau, theta=out[:, 0], v=out[:, 2], w=out[:, 3])
+@dataclass(frozen=True, eq=False)
+class Stage:
+    """The sensor records of one stage of a run (between lock-ups): ``data[name]`` rows are
+    (t, values...), ``locked`` the booms locked during it."""
+
+    t0: float
+    t1: float
+    locked: frozenset
+    data: dict
 
 
-def _join(a: Histories, b: Histories) -> Histories:
-    """a then b, where b starts at a's last time (that sample is not repeated)."""
-    return Histories(*(np.concatenate([getattr(a, f), getattr(b, f)[1:]])
-                       for f in ("tau", "theta", "v", "w")))
+@dataclass(frozen=True)
+class LockUp:
+    """Boom ``boom`` reached its lock angle relative to the hub at ``time``, turning at
+    ``theta_dot``, its tip deflection ``w`` (root frame, not over L)."""
+
+    boom: int
+    time: float
+    theta_dot: float
+    w: float
+
+
+@dataclass(frozen=True, eq=False)
+class Run:
+    """What a staged run recorded: its stages, the lock-ups in order, why it ended, and counts."""
+
+    stages: tuple
+    lockups: tuple
+    ended: str            # "end-time", "event" or "no-lockup"
+    info: dict
+
+
+def _read_sensors(model: A.Model) -> dict:
+    """Every sensor's record of the last solve (Exudyn keeps only that one)."""
+    get = model.mbs.GetSensorStoredData
+    data = {f"hub.{n}": np.array(get(s)) for n, s in model.hub_sensors.items()}
+    for b in model.booms:
+        data.update({f"{b.index}.{n}": np.array(get(s)) for n, s in b.sensors.items()})
+    return data
+
+
+def _drop_last(data: dict) -> dict:
+    return {k: v[:-1] for k, v in data.items()}
 
 
 def _state(model, configuration):
@@ -213,49 +248,57 @@ def _state(model, configuration):
     return np.array(q), np.array(v)
 
 
-def _step(model: B.Model, q, v, tau0, h, spectral_radius):
-    """One restarted step of size h from state (q, v) at tau0: (theta - pi/2, q1, v1)."""
+def _gap(model: A.Model, booms, q, v) -> float:
+    """max over ``booms`` of theta - lock_angle: >= 0 once one of them has reached its lock."""
+    return max(model.root_angle(b, q, v)[0] - b.boom.lock_angle for b in booms)
+
+
+def _step(model: A.Model, booms, q, v, tau0, h, spectral_radius):
+    """One restarted step of size h from state (q, v) at tau0: (gap, q1, v1)."""
     model.set_initial(q, v)
     model.mbs.SetPostStepUserFunction(0)
-    _solve(model, settings(h, tau0, tau0 + h, spectral_radius, spec=model.spec))
+    _solve(model, settings(h, tau0, tau0 + h, spectral_radius, scenario=model.scenario))
     q1, v1 = _state(model, exu.ConfigurationType.Current)
-    return model.outputs(q1, v1)[0] - math.pi / 2, q1, v1
+    return _gap(model, booms, q1, v1), q1, v1
 
 
-def locate(model: B.Model, q, v, tau0, dtau, spectral_radius):
-    """The step size h* in (0, 2 dtau] with theta(tau0 + h*) = pi/2, and the state there.
+def locate(model: A.Model, q, v, tau0, dtau, spectral_radius, booms=None):
+    """The step size h* in (0, 2 dtau] where the first of ``booms`` (default: all) reaches its
+    lock angle, and the state there: Brent on the step size of the redone step.
 
-    theta(tau0) < pi/2 <= theta(tau0 + dtau) on the main run; the restarted step may differ
-    slightly, hence the bracket is widened to 2 dtau if needed.  Returns (h*, q*, v*).
-    """
+    The gap < 0 at tau0 and >= 0 at tau0 + dtau on the main run; the restarted step may differ
+    slightly, hence the bracket is widened to 2 dtau if needed.  Returns (h*, q*, v*)."""
+    booms = model.booms if booms is None else booms
     hi = dtau
     for _ in range(2):
-        if _step(model, q, v, tau0, hi, spectral_radius)[0] >= 0:
+        if _step(model, booms, q, v, tau0, hi, spectral_radius)[0] >= 0:
             break
         hi *= 2
     else:
         raise RunFailure(Failure.LOCKUP_LOST, "lock-up crossing lost when the last step was redone")
-    lo = 1e-9 * dtau   # f(0) would be a zero-length step: theta(tau0) - pi/2 < 0 is known
+    lo = 1e-9 * dtau   # f(0) would be a zero-length step: the gap at tau0 < 0 is known
     try:
-        h_star = brentq(lambda h: _step(model, q, v, tau0, h, spectral_radius)[0], lo, hi, xtol=1e-13,
+        h_star = brentq(lambda h: _step(model, booms, q, v, tau0, h, spectral_radius)[0], lo, hi, xtol=1e-13,
                         rtol=4 * np.finfo(float).eps, maxiter=60)
     except RuntimeError:
         raise RunFailure(Failure.LOCKUP_LOST, "Brent iteration on the lock-up step did not converge") from None
-    _, q1, v1 = _step(model, q, v, tau0, h_star, spectral_radius)
+    _, q1, v1 = _step(model, booms, q, v, tau0, h_star, spectral_radius)
     return h_star, q1, v1
 
 
-def latch(model: B.Model, q, v, settings_):
-    """Lock the root(s) at state (q, v); returns (v after the latch, kinetic energy lost).
+def latch(model: A.Model, q, v, settings_, booms=None):
+    """Lock ``booms`` (default: all) at state (q, v); returns (v after the latch, kinetic energy lost).
 
     Rigid latch, perfectly plastic: v+ = v - M^-1 G^T (G M^-1 G^T)^-1 G v with G the Jacobian of
     all constraints once locked, i.e. the impulse acts only through the constraints (G^T lambda),
     so the momentum u^T M v of every motion u the locked system allows (G u = 0) is unchanged and
-    G v+ = 0.  A compliant latch engages without a jump.
+    G v+ = 0.  A compliant latch engages without a jump; so does NoLatch (nothing engages).
     """
+    booms = model.booms if booms is None else booms
     model.set_initial(q, v)
-    model.set_deployed(locked=True)
-    if not model.spec.latch.rigid:
+    for b in booms:
+        model.set_locked(b, True)
+    if not any(isinstance(b.boom.latch, S.RigidLatch) for b in booms):
         return v, 0.0
     M, _, _, Ct = model.mbs.ComputeLinearizedSystem(settings_, returnConstraintJacobian=True)[:4]
     G = np.asarray(Ct).T
@@ -290,67 +333,218 @@ def locked_frequency(s: B.Spec) -> float:
     return float(np.sort(omega)[rigid_modes])
 
 
-def post_lock(model: B.Model, tau_D: float, periods: float, dtau: float, spectral_radius: float,
-              deadline: float = math.inf) -> PostLock:
-    """Vibration after lock-up for ``periods`` first-mode periods (RunFailure where it breaks down).
-
-    M_R / (EI/L) two ways: EI times the curvature at the root of the first element (memo's
-    M_R = EI W_ss(0)) and minus the lock's reaction torque on the root (the wall moment).
-    """
-    omega_1 = locked_frequency(model.spec)
-    window = periods * 2 * math.pi / omega_1
-    watch = StepWatch(model, dtau, tau_D + window, deadline)
-    try:
-        watch.solve(model, settings(dtau, tau_D, tau_D + window, spectral_radius, spec=model.spec))
-    except RunFailure as err:
-        raise RunFailure(err.failure, f"post-lock-up: {err.reason}") from None
-    if watch.timeout:
-        raise RunFailure(Failure.WALL_CLOCK, f"post-lock-up: {watch.stopped_at()}")
-    b, u = model.boom, model.spec.units
-    kappa, torque = _sensor(model, "curvature"), _sensor(model, "lock")
-    tau = tau_D + kappa[:, 0] - kappa[0, 0]
-    M_R = b.side * u.EI * kappa[:, 1] / (u.EI / u.L)
-    M_lock = -b.side * torque[:, -1] / (u.EI / u.L)
-    if not (np.all(np.isfinite(M_R)) and np.all(np.isfinite(M_lock))):
-        raise RunFailure(Failure.BLOW_UP, "post-lock-up motion is not finite")
-    peak = float(np.max(np.abs(M_R)))
-    info = {"omega_1": omega_1, "M_R_peak_lock_torque": float(np.max(np.abs(M_lock))),
-            "M_R_max_difference": float(np.max(np.abs(M_R - M_lock))), "reduced_steps": watch.reduced}
-    return PostLock(tau=tau, M_R=M_R, M_R_peak=peak, window=window, info=info)
+def _drive_torque_at_rest(b: A.BoomItems) -> float:
+    """The root drive's torque at theta = theta_dot = t = 0 (theta sense)."""
+    d = b.boom.drive
+    if isinstance(d, S.SpringDrive):
+        return d.stiffness * ((b.boom.lock_angle if d.neutral is None else d.neutral) - 0.0)
+    if isinstance(d, S.TorqueDrive):
+        return d.torque
+    if isinstance(d, S.LawDrive):
+        return d.law(0.0, 0.0, 0.0)
+    return 0.0
 
 
-def _set_pendulum_start_acceleration(model: B.Model) -> None:
+def _set_pendulum_start_acceleration(model: A.Model) -> None:
     """Start accelerations from rest: the rigid-boom rotation part of the consistent ones.
 
     The consistent a_0 = M^-1 F is singular at the root on fine meshes (see ``settings``), zero
     a_0 instead makes generalized-alpha's first step miss the pendulum's acceleration, a time
-    shift O(dtau) of the whole deployment.  So a_0 = u (u.F)/(u.M.u) with u the rigid rotation of
-    every boom about its root (nodes: d/dtheta of (s sin th, s cos th) and of the slope): the
-    Galerkin projection of M a = F onto that mode, zero in the flexible modes.
+    shift O(dtau) of the whole deployment.  So a_0 = U (U^T M U)^-1 U^T F with the columns of U the
+    rigid rotation of each deploying boom about its root (nodes: d/dtheta of the straight boom's
+    positions and slope): the Galerkin projection of M a = F onto those modes, zero in the
+    flexible modes; U^T F is each boom's drive torque at rest.
     """
+    booms = [b for b in model.booms if not b.boom.clamped]
+    if not booms:
+        return
     sd = model.mbs.systemData
     ss = settings(1.0, 0.0, 1.0, 0.8)
     M = np.asarray(model.mbs.ComputeLinearizedSystem(ss)[0])
-    u = np.zeros(sd.ODE2Size())
-    h = model.spec.units.L / model.spec.n_el
-    for b in model.booms:
+    U = np.zeros((sd.ODE2Size(), len(booms)))
+    for j, b in enumerate(booms):
+        h = b.boom.length / b.boom.n_el
+        n = A.rot90(b.dref)
+        t = (b.sense * n[0], b.sense * n[1])   # d/dtheta of the direction
         for i, node in enumerate(b.nodes):
-            u[model.node_indices(node)] = [b.side * i * h, 0.0, b.side, 0.0]
-    # F: generalized forces at rest = ODE2 right-hand side, here the spring torque on the root slopes
-    torque = np.zeros_like(u)
-    for b in model.booms:
-        torque[model.node_indices(b.nodes[0])[2]] = b.side   # moment pair on slope_x, |slope| = 1
-    uF = model.spec.units.kbar * math.pi / 2 * float(u @ torque) if model.spec.spring_law is None \
-        else float(u @ torque) * float(model.spec.spring_law(0.0, 0.0))
-    a0 = u * uF / float(u @ M @ u)
+            U[model.node_indices(node), j] = [i * h * t[0], i * h * t[1], t[0], t[1]]
+    F = np.array([_drive_torque_at_rest(b) for b in booms])
+    a0 = U @ np.linalg.solve(U.T @ M @ U, F)
     for c in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
         sd.SetODE2Coordinates_tt(a0.tolist(), configuration=c)
 
 
-def simulate(model: B.Model, case: Case, *, dtau: float, tau_max: float,
+def start_state(model: A.Model):
+    """(q, v) at t = 0: booms straight and at rest relative to the hub, the hub at its start pose
+    (a prescribed hub: the functions' values and rates)."""
+    n = model.mbs.systemData.ODE2Size()
+    q, v = np.zeros(n), np.zeros(n)
+    if model.hub_node is None:
+        return q, v
+    pose, rate = A.start_pose(model.scenario.hub)
+    q[model.node_indices(model.hub_node)] = pose
+    v[model.node_indices(model.hub_node)] = rate
+    for b in model.booms:   # rigid motion with the hub: v = v_hub + omega x (r - r_hub)
+        for node, ref in zip(b.nodes, b.refs):
+            rx, ry = ref[0] - pose[0], ref[1] - pose[1]
+            v[model.node_indices(node)] = [rate[0] - rate[2] * ry, rate[1] + rate[2] * rx,
+                                           -rate[2] * ref[3], rate[2] * ref[2]]
+    return q, v
+
+
+def run_stages(model: A.Model, *, dt: float, spectral_radius: float = 0.8, end: S.End | None = None,
+               deadline: float = math.inf) -> Run:
+    """Run a scenario from its start state through every stage: deployment until a boom reaches
+    its lock angle relative to the hub (located to full precision), its latch, the next stage ...,
+    until ``end`` (default: the scenario's).  RunFailure where it breaks down (``partial``: the Run
+    so far, for a failure after the first lock-up)."""
+    end = model.scenario.end if end is None else end
+    model.set_deployed(locked=False)
+    q, v = start_state(model)
+    model.set_initial(q, v)
+    _set_pendulum_start_acceleration(model)
+    locked = {b.index for b in model.booms if b.boom.clamped}
+    stages, lockups = [], []
+    info = {"reduced_steps": 0, "latch_energy_lost": 0.0, "kinetic_energy_lock": []}
+    t, t_stop, from_rest, ended = 0.0, end.time, True, None
+    sd = model.mbs.systemData
+    tips = [[int(i) for i in model.node_indices(b.nodes[-1])[:2]] for b in model.booms]
+
+    while True:
+        waiting = [b for b in model.booms if b.index not in locked]
+        state = {"blown": False}
+
+        def go_on(qn):
+            if not all(abs(qn[i]) < _BLOW_UP * model.booms[j].boom.length for j, ij in enumerate(tips) for i in ij):
+                state["blown"] = True
+                return False
+            vn = sd.GetODE2Coordinates_t()
+            return not waiting or _gap(model, waiting, qn, vn) < 0
+
+        watch = StepWatch(model, dt, t_stop, deadline, go_on)
+        try:
+            watch.solve(model, settings(dt, t, t_stop, spectral_radius, scenario=model.scenario,
+                                        from_rest=from_rest))
+        except RunFailure as err:
+            if not np.all(np.abs(np.asarray(sd.GetODE2Coordinates())) < _BLOW_UP * max(
+                    b.boom.length for b in model.booms)):
+                err = RunFailure(Failure.BLOW_UP, f"motion blew up (|coordinate| > {_BLOW_UP} L): {err.reason}")
+            raise _partial(err, stages, lockups, info, _read_sensors(model), t, frozenset(locked)) from None
+        finally:
+            info["reduced_steps"] += watch.reduced
+        data = _read_sensors(model)
+        if watch.timeout:
+            raise _partial(RunFailure(Failure.WALL_CLOCK, watch.stopped_at()), stages, lockups, info, data, t,
+                           frozenset(locked))
+        if state["blown"]:
+            raise _partial(RunFailure(Failure.BLOW_UP, f"motion blew up (|coordinate| > {_BLOW_UP} L) near "
+                                      f"t = {watch.t_last:.4g}"), stages, lockups, info, data, t, frozenset(locked))
+        q1, v1 = _state(model, exu.ConfigurationType.Current)
+        if not waiting or _gap(model, waiting, q1, v1) < 0:   # reached t_stop
+            stages.append(Stage(t, t_stop, frozenset(locked), data))
+            ended = ended or ("no-lockup" if waiting and (end.event is not None) else "end-time")
+            break
+        # Redo the step that crossed from its start state, landing on the first crossing.
+        data = _drop_last(data)
+        q_n, v_n = _state(model, exu.ConfigurationType.StartOfStep)
+        t_n = float(data[f"{model.boom.index}.root"][-1, 0]) if len(data[f"{model.boom.index}.root"]) else t
+        try:
+            h_star, q, v = locate(model, q_n, v_n, t_n, dt, spectral_radius, waiting)
+        except RunFailure as err:
+            raise _partial(err, stages, lockups, info, data, t, frozenset(locked)) from None
+        t_lock = t_n + h_star
+        now = [b for b in waiting if model.root_angle(b, q, v)[0] >= b.boom.lock_angle - SIMULTANEOUS]
+        data = _append(model, data, t_lock, q, v)
+        stages.append(Stage(t, t_lock, frozenset(locked), data))
+        for b in now:
+            theta, theta_dot = model.root_angle(b, q, v)
+            lockups.append(LockUp(boom=b.index, time=t_lock, theta_dot=theta_dot,
+                                  w=model.tip_deflection(b, q, theta)))
+            info.setdefault("lockup_residual", theta - b.boom.lock_angle)
+            info.setdefault("lockup_last_step", h_star)
+            try:
+                check_lock_rate(theta_dot, _LOCK_RESOLUTION)
+            except RunFailure as err:
+                raise _partial(err, stages, lockups, info, None, t, frozenset(locked)) from None
+        ss = settings(dt, t_lock, t_lock + 1.0, spectral_radius, scenario=model.scenario)
+        info["kinetic_energy_lock"].append(0.5 * float(v @ _mass(model, ss) @ v))
+        v_plus, e_lost = latch(model, q, v, ss, now)
+        info["latch_energy_lost"] += e_lost
+        locked |= {b.index for b in now}
+        model.set_initial(q, v_plus)
+        t, from_rest = t_lock, False
+        if end.event == "first-locked" or (end.event == "all-locked" and len(locked) == len(model.booms)):
+            ended, t_stop = "event", t_lock + end.after
+            if end.after == 0:
+                break
+    return Run(stages=tuple(stages), lockups=tuple(lockups), ended=ended, info=info)
+
+
+def _append(model, data, t, q, v):
+    """The sensor rows of state (q, v) at t added to a stage's records (the located lock-up)."""
+    out = dict(data)
+    hub, hub_t = model.hub_pose(q, v)
+    if model.hub_node is not None:
+        out["hub.pose"] = np.vstack([data["hub.pose"], [t, *hub]])
+        out["hub.rate"] = np.vstack([data["hub.rate"], [t, *hub_t]])
+    for b in model.booms:
+        i0, it = model.node_indices(b.nodes[0]), model.node_indices(b.nodes[-1])
+        for name, row in (("root", q[i0]), ("root_t", v[i0]), ("tip", q[it])):
+            out[f"{b.index}.{name}"] = np.vstack([data[f"{b.index}.{name}"], [t, *row]])
+    return out
+
+
+def _partial(err: RunFailure, stages, lockups, info, data, t, locked) -> RunFailure:
+    """``err`` carrying the Run so far (its last stage from ``data``, when there is one)."""
+    stages = list(stages)
+    if data is not None and len(next(iter(data.values()), [])):
+        stages.append(Stage(t, float(next(iter(data.values()))[-1, 0]), locked, data))
+    err.partial = Run(stages=tuple(stages), lockups=tuple(lockups), ended="failed", info=info)
+    return err
+
+
+def _mass(model, ss):
+    return model.mbs.ComputeLinearizedSystem(ss)[0]
+
+
+# --- the memo's case on top of the staged run ---------------------------------------------------
+
+def _histories(model: A.Model, stage: Stage) -> Histories:
+    """theta, v/L, w/L of boom A over one stage."""
+    b = model.boom
+    d = stage.data
+    root, root_t, tip = d[f"{b.index}.root"], d[f"{b.index}.root_t"], d[f"{b.index}.tip"]
+    n = len(root)
+    hub = d["hub.pose"][:, 1:] if "hub.pose" in d else np.zeros((n, 3))
+    hub_t = d["hub.rate"][:, 1:] if "hub.rate" in d else np.zeros((n, 3))
+    L = b.boom.length
+    theta, w = np.empty(n), np.empty(n)
+    for k in range(n):
+        theta[k] = A.root_angle(b, root[k, 1:], root_t[k, 1:], hub[k], hub_t[k])[0]
+        w[k] = A.tip_deflection(b, root[k, 1:], tip[k, 1:], theta[k], hub[k]) / L
+    return Histories(tau=root[:, 0], theta=theta, v=root[:, 2] / L, w=w)
+
+
+def _post_lock(model: A.Model, stage: Stage, window: float, omega_1: float, reduced: int) -> PostLock:
+    """M_R / (EI/L) of boom A after lock-up, two ways: EI times the curvature at the root of the
+    first element (memo's M_R = EI W_ss(0)) and minus the lock's reaction torque on the root."""
+    b = model.boom
+    kappa, torque = stage.data[f"{b.index}.curvature"], stage.data[f"{b.index}.lock"]
+    scale = b.boom.EI / b.boom.length
+    M_R = -b.sense * b.boom.EI * kappa[:, 1] / scale
+    M_lock = b.sense * torque[:, -1] / scale
+    if not (np.all(np.isfinite(M_R)) and np.all(np.isfinite(M_lock))):
+        raise RunFailure(Failure.BLOW_UP, "post-lock-up motion is not finite")
+    info = {"omega_1": omega_1, "M_R_peak_lock_torque": float(np.max(np.abs(M_lock))),
+            "M_R_max_difference": float(np.max(np.abs(M_R - M_lock))), "reduced_steps": reduced}
+    return PostLock(tau=kappa[:, 0], M_R=M_R, M_R_peak=float(np.max(np.abs(M_R))), window=window, info=info)
+
+
+def simulate(model: A.Model, case: Case, *, dtau: float, tau_max: float,
              post_lock_periods: float | None = None, spectral_radius: float = 0.8,
              wall_limit: float = WALL_LIMIT) -> Deployment:
-    """Deploy a built model from rest, locate lock-up, latch, and optionally vibrate after it.
+    """Deploy a built model of the memo's case from rest, locate lock-up, latch, and optionally
+    vibrate after it (the staged run, ``run_stages``, with the memo's outputs of boom A).
 
     Fixed steps dtau; only a step whose Newton diverges is halved (at most _MAX_HALVINGS times,
     counted in info["reduced_steps"]); a breakdown gives Status.FAILED with its Failure and
@@ -362,8 +556,8 @@ def simulate(model: B.Model, case: Case, *, dtau: float, tau_max: float,
             "spectral_radius": spectral_radius, "latch": "rigid-plastic" if s.latch.rigid else
             f"compliant k={s.latch.stiffness} c={s.latch.damping}", "n_ode2": model.mbs.systemData.ODE2Size()}
     try:
-        fields = _run(model, info, dtau=dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
-                      spectral_radius=spectral_radius, deadline=start + wall_limit)
+        fields = _deploy(model, info, dtau=dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
+                         spectral_radius=spectral_radius, deadline=start + wall_limit)
     except RunFailure as err:
         fields = {"status": Status.FAILED, "reason": err.reason, "failure": err.failure,
                   "histories": err.histories}
@@ -371,83 +565,54 @@ def simulate(model: B.Model, case: Case, *, dtau: float, tau_max: float,
     return Deployment(case=case, model="exudyn", info=info, **fields)
 
 
-def _run(model: B.Model, info: dict, *, dtau, tau_max, post_lock_periods, spectral_radius, deadline) -> dict:
-    """The stages of ``simulate``: the Deployment's fields, or RunFailure."""
-    s = model.spec
-    model.set_deployed(locked=False)
-    q0 = np.zeros(model.mbs.systemData.ODE2Size())
-    model.set_initial(q0, q0)
-    _set_pendulum_start_acceleration(model)
-    i_slope_y = int(model.node_indices(model.boom.nodes[0])[3])
-    i_tip = [int(i) for i in model.node_indices(model.boom.nodes[-1])[:2]]
-    state = {"blown": False}
-    sd = model.mbs.systemData
-
-    def before_lockup(q):
-        # once per step: go on while theta < pi/2, i.e. root slope_y > 0; stop on blow-up
-        sy = 1.0 + q[i_slope_y]
-        if not (abs(sy) < _BLOW_UP and abs(q[i_tip[0]]) < _BLOW_UP and abs(q[i_tip[1]]) < _BLOW_UP):
-            state["blown"] = True
-            return False
-        return sy > 0
-
-    watch = StepWatch(model, dtau, tau_max, deadline, before_lockup)
+def _deploy(model: A.Model, info: dict, *, dtau, tau_max, post_lock_periods, spectral_radius, deadline) -> dict:
+    """The Deployment's fields of the memo's run, or RunFailure."""
+    window = omega_1 = None
+    if post_lock_periods is not None:
+        omega_1 = locked_frequency(model.spec)
+        window = post_lock_periods * 2 * math.pi / omega_1
+    end = S.End(time=tau_max, event="all-locked", after=0.0 if window is None else window)
     try:
-        watch.solve(model, settings(dtau, 0.0, tau_max, spectral_radius, spec=s, from_rest=True))
+        r = run_stages(model, dt=dtau, spectral_radius=spectral_radius, end=end, deadline=deadline)
     except RunFailure as err:
-        if not np.all(np.abs(np.asarray(sd.GetODE2Coordinates())) < _BLOW_UP):
-            raise RunFailure(Failure.BLOW_UP, f"motion blew up (|coordinate| > {_BLOW_UP} L): {err.reason}") from None
-        raise
-    finally:
-        info["reduced_steps"] = watch.reduced
-    hist = _histories(model, 0.0)
-    if watch.timeout:
-        raise RunFailure(Failure.WALL_CLOCK, f"{watch.stopped_at()} before lock-up", hist)
-    if state["blown"] or not np.all(np.isfinite(hist.w)):
-        raise RunFailure(Failure.BLOW_UP, f"motion blew up (|coordinate| > {_BLOW_UP} L) near tau = "
-                                          f"{hist.tau[-1]:.4g}", hist)
-    if hist.theta[-1] < math.pi / 2:
+        run = err.partial
+        info["reduced_steps"] = run.info["reduced_steps"]
+        hist = _histories(model, run.stages[0]) if run.stages else None
+        if not run.lockups:
+            where = "" if hist is None or err.failure is not Failure.BLOW_UP else f" near tau = {hist.tau[-1]:.4g}"
+            raise RunFailure(err.failure, err.reason + where + (" before lock-up" if err.failure is Failure.WALL_CLOCK
+                                                                 else ""), hist) from None
+        lock = _lock_fields(model, run)
+        if err.failure is Failure.UNDETERMINED_LOCK:
+            raise RunFailure(err.failure, err.reason, hist) from None
+        return {"status": Status.FAILED, "reason": f"post-lock-up: {err.reason}", "failure": err.failure, **lock,
+                "histories": hist}
+    info["reduced_steps"] = r.info["reduced_steps"]
+    hist = _histories(model, r.stages[0])
+    if not r.lockups:
         return {"status": Status.NO_LOCKUP, "reason": f"theta stayed below pi/2 up to tau_max = {tau_max}",
                 "histories": hist}
-    # Redo the step that crossed pi/2 from its start state, landing on the crossing.
-    hist = Histories(*(getattr(hist, f)[:-1] for f in ("tau", "theta", "v", "w")))
-    q_n, v_n = _state(model, exu.ConfigurationType.StartOfStep)
-    tau_n = float(hist.tau[-1])
-    try:
-        h_star, q, v = locate(model, q_n, v_n, tau_n, dtau, spectral_radius)
-    except RunFailure as err:
-        raise RunFailure(err.failure, err.reason, hist) from None
-    tau_D = tau_n + h_star
-    theta, theta_dot, v_L, w_L = model.outputs(q, v)
-    hist = _join(hist, Histories(np.array([tau_n, tau_D]), np.array([hist.theta[-1], theta]),
-                                 np.array([hist.v[-1], v_L]), np.array([hist.w[-1], w_L])))
-    info["lockup_residual"] = theta - math.pi / 2
-    info["lockup_last_step"] = h_star
-    try:
-        check_lock_rate(theta_dot, _LOCK_RESOLUTION)
-    except RunFailure as err:
-        raise RunFailure(err.failure, err.reason, hist) from None
-    lock = {"tau_D": tau_D, "w_lock": w_L, "theta_dot_lock": theta_dot, "v_lock": v_L}
-
-    ss = settings(dtau, tau_D, tau_D + 1.0, spectral_radius, spec=s)
-    v_plus, e_lost = latch(model, q, v, ss)
-    info["latch_energy_lost"] = e_lost
-    info["kinetic_energy_lock"] = 0.5 * float(v @ _mass(model, ss) @ v)
-    model.set_initial(q, v_plus)
+    info.update({k: r.info[k] for k in ("lockup_residual", "lockup_last_step", "latch_energy_lost")})
+    info["kinetic_energy_lock"] = r.info["kinetic_energy_lock"][0]
+    lock = _lock_fields(model, r)
     pl = None
-    if post_lock_periods is not None:
+    if window is not None:
         try:
-            pl = post_lock(model, tau_D, post_lock_periods, dtau, spectral_radius, deadline)
-        except RunFailure as err:     # the deployment stands; what failed came after it
-            return {"status": Status.FAILED, "reason": err.reason, "failure": err.failure, **lock,
-                    "histories": hist}
+            pl = _post_lock(model, r.stages[-1], window, omega_1, r.info["reduced_steps"])
+        except RunFailure as err:
+            return {"status": Status.FAILED, "reason": f"post-lock-up: {err.reason}", "failure": err.failure,
+                    **lock, "histories": hist}
     fragile = fragile_passage(hist)
-    return {"status": Status.LOCKED, "reason": f"theta reached pi/2 at tau = {tau_D:.12g}", **lock,
+    return {"status": Status.LOCKED, "reason": f"theta reached pi/2 at tau = {lock['tau_D']:.12g}", **lock,
             "histories": hist, "post_lock": pl, "warnings": (fragile,) if fragile else ()}
 
 
-def _mass(model, ss):
-    return model.mbs.ComputeLinearizedSystem(ss)[0]
+def _lock_fields(model: A.Model, run: Run) -> dict:
+    """tau_D, w_lock, theta_dot_lock, v_lock of boom A."""
+    a = next(x for x in run.lockups if x.boom == model.boom.index)
+    root = run.stages[0].data[f"{model.boom.index}.root"]
+    return {"tau_D": a.time, "w_lock": a.w / model.boom.boom.length, "theta_dot_lock": a.theta_dot,
+            "v_lock": float(root[-1, 2]) / model.boom.boom.length}
 
 
 def check_run(*, dtau, tau_max, post_lock_periods, spectral_radius, wall_limit=WALL_LIMIT) -> None:

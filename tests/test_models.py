@@ -73,7 +73,7 @@ def test_lockup_instant_is_found_to_full_precision():
 
 def test_y_momentum_conserved_with_free_hub():
     model = build_model(spec(Case(k=0.5, m_R=0.7), n_el=4))
-    ss = run.settings(2e-3, 0.0, 1.4, 0.8, spec=model.spec, from_rest=True)
+    ss = run.settings(2e-3, 0.0, 1.4, 0.8, scenario=model.scenario, from_rest=True)
     M = model.mbs.ComputeLinearizedSystem(ss)[0]
     u_y = np.zeros(M.shape[0])          # rigid translation of the whole system along y
     for node in model.boom.nodes:
@@ -105,7 +105,7 @@ def test_half_model_equals_full_model():
 
 def test_plastic_latch_stops_root_rotation_and_keeps_admissible_momentum():
     model = build_model(spec(Case(k=0.5, m_R=1.0), n_el=6))
-    ss = run.settings(2e-3, 0.0, 1.2, 0.8, spec=model.spec, from_rest=True)
+    ss = run.settings(2e-3, 0.0, 1.2, 0.8, scenario=model.scenario, from_rest=True)
     assert run._solve(model, ss) is None       # a deploying state: root turning, boom bent
     q, v = (np.array(x) for x in model.coordinates())
     assert model.outputs(q, v)[1] > 0.5
@@ -203,10 +203,10 @@ def test_fine_mesh_newton_needs_the_round_off_scaled_tolerance():
     # axial terms (EA/h = 6.4e6 at n_el = 64) is ~1e-8: Exudyn's absolute tolerance 1e-10 and
     # 1e-8 of the torque are both below it, so Newton stagnates and fails at the first step
     model = build_model(spec(Case(k=0.01, zeta=0.02), n_el=64))
-    ss = run.settings(2e-3, 0.0, 1.0, 0.8, spec=model.spec, from_rest=True)
-    assert 1e-10 < run.residual_floor(model.spec) < 1e-6
+    ss = run.settings(2e-3, 0.0, 1.0, 0.8, scenario=model.scenario, from_rest=True)
+    assert 1e-10 < run.residual_floor(model.scenario) < 1e-6
     assert _first_steps(model, ss, 3)
-    ss = run.settings(2e-3, 0.0, 1.0, 0.8, spec=model.spec, from_rest=True)
+    ss = run.settings(2e-3, 0.0, 1.0, 0.8, scenario=model.scenario, from_rest=True)
     ss.timeIntegration.newton.absoluteTolerance = 1e-10      # Exudyn's defaults
     ss.timeIntegration.newton.relativeTolerance = 1e-8
     assert not _first_steps(model, ss, 3)
@@ -216,9 +216,9 @@ def test_fine_mesh_start_needs_zero_initial_accelerations():
     # the sudden preload torque on the root slope of a fine mesh: consistent initial
     # accelerations put h^2 a_0 into generalized-alpha's first guess and Newton diverges
     model = build_model(spec(Case(k=10, zeta=0.02), n_el=64))
-    ss = run.settings(2.5e-4, 0.0, 1.0, 0.8, spec=model.spec, from_rest=True)
+    ss = run.settings(2.5e-4, 0.0, 1.0, 0.8, scenario=model.scenario, from_rest=True)
     assert _first_steps(model, ss, 3)
-    ss = run.settings(2.5e-4, 0.0, 1.0, 0.8, spec=model.spec, from_rest=True)
+    ss = run.settings(2.5e-4, 0.0, 1.0, 0.8, scenario=model.scenario, from_rest=True)
     ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = True
     assert not _first_steps(model, ss, 3)
 

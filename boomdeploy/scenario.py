@@ -1,0 +1,512 @@
+"""A scenario: a hub and any number of booms, each with its root drive, lock-up and latch.
+
+The memo's case (boomdeploy.case.Case) is one scenario: two equal booms on the y axis, preloaded
+root springs, rigid latches at theta = pi/2 (``boomdeploy.models.memo_scenario``).  Any other
+configuration is written here, in Python or in a TOML file (``read``/``write``/``loads``/``dumps``).
+
+Units are the user's, consistent (SI, or the memo's scaled units L = EI = 1, omega_p = 1);
+``Scales`` says how outputs are made nondimensional (time, length, moment).
+
+Geometry (plane x, y; angles counter-clockwise from +x):
+- the hub's frame has its origin at the hub's reference point and turns with the hub angle;
+- a boom's root sits at ``root`` in the hub frame and points along ``direction`` (hub frame) at the
+  start; it turns about its root in its ``sense`` (+1 counter-clockwise, -1 clockwise) by theta,
+  measured *relative to the hub*; it locks up when theta reaches ``lock_angle`` (the memo's pi/2;
+  0 means clamped from the start).  Root drive torques are in the theta sense.
+
+Functions of time and laws are either Python callables or expression strings (the form a TOML
+file holds) over the names listed in ``NAMES`` plus their variables, e.g.
+``"0.4*(t**2/2 + (15/(2*pi))**2*(cos(2*pi*t/15) - 1)) if t <= 15 else 6*t - 45"``.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field, fields
+from typing import Callable, Union
+
+from .case import ParameterError, nonnegative, positive, real
+
+NAMES = {name: getattr(math, name) for name in
+         ("pi", "e", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "exp",
+          "log", "sqrt", "hypot", "copysign", "fabs", "floor", "ceil")}
+NAMES.update(abs=abs, min=min, max=max)
+"""What an expression may use besides its variables: math's functions and pi, abs, min, max."""
+
+
+@dataclass(frozen=True)
+class Expression:
+    """A formula over ``variables`` (an expression string, or a Python callable taking them in order).
+
+    The string is compiled once; ``__call__`` evaluates it and returns a real float, or raises
+    ParameterError naming ``where`` (e.g. ``boom[1].drive.law``) and the values it was called with:
+    a law that turns complex or raises says which law it was."""
+
+    source: Union[str, Callable]
+    variables: tuple
+    where: str
+
+    def __post_init__(self):
+        if callable(self.source):
+            code = None
+        elif isinstance(self.source, str):
+            try:
+                code = compile(self.source, self.where, "eval")
+            except SyntaxError as err:
+                raise ParameterError(f"{self.where}: not an expression: {self.source!r} ({err.msg})") from None
+            unknown = set(code.co_names) - set(NAMES) - set(self.variables)
+            if unknown:
+                raise ParameterError(f"{self.where}: unknown name(s) {sorted(unknown)} in {self.source!r}; "
+                                     f"allowed: {', '.join(self.variables)} and math's functions")
+        else:
+            raise ParameterError(f"{self.where} must be an expression string or a function, got {self.source!r}")
+        object.__setattr__(self, "_code", code)
+
+    def __call__(self, *values) -> float:
+        try:
+            if self._code is None:
+                out = self.source(*values)
+            else:
+                out = eval(self._code, {"__builtins__": {}, **NAMES}, dict(zip(self.variables, values)))
+            x = float(out)
+        except Exception as err:   # a law's own failure: name the law and where it was evaluated
+            at = ", ".join(f"{n} = {v:.6g}" for n, v in zip(self.variables, values))
+            raise ParameterError(f"{self.where} = {self.describe()} failed at {at}: "
+                                 f"{type(err).__name__}: {err}") from None
+        if not math.isfinite(x):
+            at = ", ".join(f"{n} = {v:.6g}" for n, v in zip(self.variables, values))
+            raise ParameterError(f"{self.where} = {self.describe()} is {x} at {at}")
+        return x
+
+    def describe(self) -> str:
+        return repr(self.source) if isinstance(self.source, str) else getattr(self.source, "__name__", "function")
+
+
+def _expression(obj, name, variables, where):
+    value = getattr(obj, name)
+    if not isinstance(value, Expression):
+        object.__setattr__(obj, name, Expression(value, variables, f"{where}.{name}"))
+
+
+def _vector(name, value, unit=False):
+    try:
+        x, y = (real(name, c) for c in value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a pair of numbers, got {value!r}") from None
+    if unit:
+        n = math.hypot(x, y)
+        if n == 0:
+            raise ParameterError(f"{name} must be a nonzero vector, got {value!r}")
+        x, y = x / n, y / n
+    return (x, y)
+
+
+# --- hubs -------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class FixedHub:
+    """The hub does not move (the memo's m_R = inf)."""
+
+    kind = "fixed"
+
+    def check(self, where="hub"):
+        pass
+
+
+@dataclass(frozen=True)
+class GuidedHub:
+    """A hub of ``mass`` that slides along ``direction`` without turning (the memo's half hub)."""
+
+    mass: float
+    direction: tuple = (0.0, 1.0)
+    kind = "guided"
+
+    def check(self, where="hub"):
+        object.__setattr__(self, "mass", positive(f"{where}.mass", self.mass))
+        object.__setattr__(self, "direction", _vector(f"{where}.direction", self.direction, unit=True))
+
+
+@dataclass(frozen=True)
+class FreeHub:
+    """A rigid hub free in the plane (x, y, rotation) with its ``mass`` and ``inertia`` about its
+    reference point (its centre of mass)."""
+
+    mass: float
+    inertia: float
+    kind = "free"
+
+    def check(self, where="hub"):
+        object.__setattr__(self, "mass", positive(f"{where}.mass", self.mass))
+        object.__setattr__(self, "inertia", positive(f"{where}.inertia", self.inertia))
+
+
+@dataclass(frozen=True)
+class PrescribedHub:
+    """A hub moved along prescribed x(t), y(t) and angle(t) (functions or expressions in t).
+    Velocities at t = 0 are taken from the functions by central differences."""
+
+    x: Union[str, Callable] = "0"
+    y: Union[str, Callable] = "0"
+    angle: Union[str, Callable] = "0"
+    kind = "prescribed"
+
+    def check(self, where="hub"):
+        for name in ("x", "y", "angle"):
+            _expression(self, name, ("t",), where)
+            getattr(self, name)(0.0)
+
+
+Hub = Union[FixedHub, GuidedHub, FreeHub, PrescribedHub]
+HUBS = {c.kind: c for c in (FixedHub, GuidedHub, FreeHub, PrescribedHub)}
+
+
+# --- root drives ------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SpringDrive:
+    """Preloaded linear spring-damper: T = stiffness (neutral - theta) - damping theta_dot, with
+    ``neutral`` the angle where the spring is relaxed (None: the lock angle, as in the memo).
+    The damping acts on the rate relative to the hub, also when a user law is not used."""
+
+    stiffness: float
+    damping: float = 0.0
+    neutral: float | None = None
+    kind = "spring"
+
+    def check(self, where):
+        object.__setattr__(self, "stiffness", nonnegative(f"{where}.stiffness", self.stiffness))
+        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
+        if self.neutral is not None:
+            object.__setattr__(self, "neutral", real(f"{where}.neutral", self.neutral))
+
+
+@dataclass(frozen=True)
+class TorqueDrive:
+    """A constant root torque (theta sense)."""
+
+    torque: float
+    kind = "torque"
+
+    def check(self, where):
+        object.__setattr__(self, "torque", real(f"{where}.torque", self.torque))
+
+
+@dataclass(frozen=True)
+class LawDrive:
+    """A user law T(theta, theta_dot, t) in the theta sense (any damping is part of the law).
+
+    Exudyn calls it inside every Newton iteration: it must be real and smooth (continuous first
+    derivatives) where Newton looks, which includes angles a little beyond the lock angle, so
+    ``(pi/2 - theta)**1.5`` (complex past pi/2) is refused at run time with the law named;
+    ``abs(pi/2 - theta)**1.5`` or ``copysign(...)`` forms are what Newton needs."""
+
+    law: Union[str, Callable]
+    kind = "law"
+
+    def check(self, where):
+        _expression(self, "law", ("theta", "theta_dot", "t"), where)
+
+
+@dataclass(frozen=True)
+class NoDrive:
+    """No root torque (a free pin until the latch, or a boom clamped from the start)."""
+
+    kind = "none"
+
+    def check(self, where):
+        pass
+
+
+Drive = Union[SpringDrive, TorqueDrive, LawDrive, NoDrive]
+DRIVES = {c.kind: c for c in (SpringDrive, TorqueDrive, LawDrive, NoDrive)}
+
+
+# --- latches ----------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class RigidLatch:
+    """At lock-up the root's rotation relative to the hub is constrained; a perfectly plastic impact
+    (the velocities jump to the mass-orthogonal projection onto the locked constraints)."""
+
+    kind = "rigid"
+
+    def check(self, where):
+        pass
+
+
+@dataclass(frozen=True)
+class SpringLatch:
+    """A torsional spring-damper, relaxed at the lock angle, engaged at lock-up without a jump;
+    the drive is switched off."""
+
+    stiffness: float
+    damping: float = 0.0
+    kind = "spring"
+
+    def check(self, where):
+        object.__setattr__(self, "stiffness", positive(f"{where}.stiffness", self.stiffness))
+        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
+
+
+@dataclass(frozen=True)
+class NoLatch:
+    """Lock-up is recorded as an event; nothing engages and the drive stays on."""
+
+    kind = "none"
+
+    def check(self, where):
+        pass
+
+
+Latch = Union[RigidLatch, SpringLatch, NoLatch]
+LATCHES = {c.kind: c for c in (RigidLatch, SpringLatch, NoLatch)}
+
+
+# --- booms, end, scenario ---------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Boom:
+    """One flexible boom (``n_el`` ANCF cable elements).
+
+    length, EI (bending stiffness), mass_per_length, EA (axial stiffness; None: 1e5 EI / L^2, an
+    axial strain ~1e-5 of the bending scale; stiff drives want more, see models.build.AXIAL_STRAIN),
+    tip_mass and tip_inertia (a point mass and its rotary inertia on the tip), root (position in
+    the hub frame), direction (of the boom at the start, hub frame), sense (+1 counter-clockwise,
+    -1 clockwise), drive, lock_angle (theta at lock-up, relative to the hub, in (-pi, pi]; 0:
+    clamped from the start), latch, name."""
+
+    length: float
+    EI: float
+    mass_per_length: float
+    tip_mass: float = 0.0
+    tip_inertia: float = 0.0
+    EA: float | None = None
+    root: tuple = (0.0, 0.0)
+    direction: tuple = (0.0, 1.0)
+    sense: int = -1
+    drive: Drive = field(default_factory=NoDrive)
+    lock_angle: float = math.pi / 2
+    latch: Latch = field(default_factory=RigidLatch)
+    n_el: int = 16
+    name: str = ""
+
+    def check(self, where="boom"):
+        for name in ("length", "EI", "mass_per_length"):
+            object.__setattr__(self, name, positive(f"{where}.{name}", getattr(self, name)))
+        for name in ("tip_mass", "tip_inertia"):
+            object.__setattr__(self, name, nonnegative(f"{where}.{name}", getattr(self, name)))
+        if self.EA is not None:
+            object.__setattr__(self, "EA", positive(f"{where}.EA", self.EA))
+        object.__setattr__(self, "root", _vector(f"{where}.root", self.root))
+        object.__setattr__(self, "direction", _vector(f"{where}.direction", self.direction, unit=True))
+        if self.sense not in (1, -1) or isinstance(self.sense, bool):
+            raise ParameterError(f"{where}.sense must be +1 (counter-clockwise) or -1 (clockwise), got {self.sense!r}")
+        lock = real(f"{where}.lock_angle", self.lock_angle)
+        if not -math.pi < lock <= math.pi:
+            raise ParameterError(f"{where}.lock_angle must be in (-pi, pi], got {lock}")
+        object.__setattr__(self, "lock_angle", lock)
+        if isinstance(self.n_el, bool) or not isinstance(self.n_el, int) or self.n_el < 1:
+            raise ParameterError(f"{where}.n_el must be an integer >= 1, got {self.n_el!r}")
+        if not isinstance(self.name, str):
+            raise ParameterError(f"{where}.name must be a string, got {self.name!r}")
+        for part, kinds in (("drive", DRIVES), ("latch", LATCHES)):
+            value = getattr(self, part)
+            if type(value) not in kinds.values():
+                raise ParameterError(f"{where}.{part} must be one of {', '.join(c.__name__ for c in kinds.values())}, "
+                                     f"got {value!r}")
+            value.check(f"{where}.{part}")
+
+    @property
+    def mass(self) -> float:
+        return self.mass_per_length * self.length
+
+    @property
+    def clamped(self) -> bool:
+        """Locked from the start (lock angle 0)."""
+        return self.lock_angle == 0.0
+
+
+EVENTS = (None, "first-locked", "all-locked")
+
+
+@dataclass(frozen=True)
+class End:
+    """When the run stops: at ``time``, or ``after`` this long after ``event`` ("first-locked" or
+    "all-locked") if that comes first (then ``time`` only bounds the wait for the event)."""
+
+    time: float
+    event: str | None = None
+    after: float = 0.0
+
+    def check(self, where="end"):
+        object.__setattr__(self, "time", positive(f"{where}.time", self.time))
+        if self.event not in EVENTS:
+            raise ParameterError(f"{where}.event must be one of {EVENTS[1:]} or absent, got {self.event!r}")
+        object.__setattr__(self, "after", nonnegative(f"{where}.after", self.after))
+
+
+@dataclass(frozen=True)
+class Scales:
+    """Units of the nondimensional outputs: time (e.g. 1/omega_p), length (L), moment (EI/L)."""
+
+    time: float = 1.0
+    length: float = 1.0
+    moment: float = 1.0
+
+    def check(self, where="scales"):
+        for f in fields(self):
+            object.__setattr__(self, f.name, positive(f"{where}.{f.name}", getattr(self, f.name)))
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A hub, its booms (a tuple, one or more) and when to stop; validated on construction."""
+
+    hub: Hub
+    booms: tuple
+    end: End
+    scales: Scales = field(default_factory=Scales)
+    name: str = ""
+
+    def __post_init__(self):
+        if type(self.hub) not in HUBS.values():
+            raise ParameterError(f"hub must be one of {', '.join(c.__name__ for c in HUBS.values())}, got {self.hub!r}")
+        self.hub.check()
+        booms = tuple(self.booms) if isinstance(self.booms, (list, tuple)) else None
+        if not booms:
+            raise ParameterError(f"booms must be a non-empty list of Boom, got {self.booms!r}")
+        for i, b in enumerate(booms):
+            if not isinstance(b, Boom):
+                raise ParameterError(f"boom[{i}] must be a Boom, got {b!r}")
+            b.check(f"boom[{i}]")
+        object.__setattr__(self, "booms", booms)
+        if not isinstance(self.end, End):
+            raise ParameterError(f"end must be an End, got {self.end!r}")
+        self.end.check()
+        if not isinstance(self.scales, Scales):
+            raise ParameterError(f"scales must be a Scales, got {self.scales!r}")
+        self.scales.check()
+
+
+# --- TOML -------------------------------------------------------------------------------------
+
+def _table(cls, d, where, kinds=None):
+    """A dataclass from a TOML table: unknown keys are refused by name."""
+    d = dict(d)
+    if kinds is not None:
+        kind = d.pop("kind", None)
+        if kind not in kinds:
+            raise ParameterError(f"{where}.kind must be one of {sorted(kinds)}, got {kind!r}")
+        cls = kinds[kind]
+    names = {f.name for f in fields(cls)}
+    unknown = set(d) - names
+    if unknown:
+        raise ParameterError(f"{where}: unknown key(s) {sorted(unknown)} (known: {sorted(names)})")
+    try:
+        return cls(**d)
+    except TypeError as err:
+        raise ParameterError(f"{where}: {err}") from None
+
+
+def from_dict(d: dict) -> Scenario:
+    """A Scenario from the dictionary of a TOML file (``[hub]``, ``[[boom]]``, ``[end]``, ``[scales]``)."""
+    unknown = set(d) - {"name", "hub", "boom", "end", "scales"}
+    if unknown:
+        raise ParameterError(f"unknown top-level key(s) {sorted(unknown)} (known: name, hub, boom, end, scales)")
+    for key in ("hub", "boom", "end"):
+        if key not in d:
+            raise ParameterError(f"the scenario needs [{key}]" if key != "boom" else "the scenario needs [[boom]] tables")
+    booms = []
+    for i, b in enumerate(d["boom"] if isinstance(d["boom"], list) else [d["boom"]]):
+        b = dict(b)
+        if "drive" in b:
+            b["drive"] = _table(None, b["drive"], f"boom[{i}].drive", DRIVES)
+        if "latch" in b:
+            b["latch"] = _table(None, b["latch"], f"boom[{i}].latch", LATCHES)
+        booms.append(_table(Boom, b, f"boom[{i}]"))
+    return Scenario(hub=_table(None, d["hub"], "hub", HUBS), booms=tuple(booms), end=_table(End, d["end"], "end"),
+                    scales=_table(Scales, d.get("scales", {}), "scales"), name=d.get("name", ""))
+
+
+def loads(text: str) -> Scenario:
+    try:
+        return from_dict(tomllib.loads(text))
+    except tomllib.TOMLDecodeError as err:
+        raise ParameterError(f"not a TOML file: {err}") from None
+
+
+def read(path) -> Scenario:
+    try:
+        with open(path, "rb") as f:
+            text = f.read().decode("utf-8")
+    except OSError as err:
+        raise ParameterError(f"cannot read scenario file {path}: {err.strerror}") from None
+    return loads(text)
+
+
+def to_dict(s: Scenario) -> dict:
+    """The TOML dictionary of a scenario (expressions as their strings; a Python function has no
+    TOML form: ParameterError)."""
+    def table(obj, where):
+        out = {"kind": obj.kind} if hasattr(type(obj), "kind") and not isinstance(obj, (Boom, End, Scales)) else {}
+        for f in fields(obj):
+            value = getattr(obj, f.name)
+            if isinstance(value, Expression):
+                if not isinstance(value.source, str):
+                    raise ParameterError(f"{where}.{f.name} is a Python function: it has no TOML form "
+                                         "(write it as an expression string)")
+                value = value.source
+            elif hasattr(value, "check"):
+                value = table(value, f"{where}.{f.name}")
+            elif isinstance(value, tuple):
+                value = list(value)
+            if value is not None:
+                out[f.name] = value
+        return out
+
+    return {"name": s.name, "hub": table(s.hub, "hub"), "end": table(s.end, "end"),
+            "scales": table(s.scales, "scales"), "boom": [table(b, f"boom[{i}]") for i, b in enumerate(s.booms)]}
+
+
+def _value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return ("inf" if v > 0 else "-inf") if math.isinf(v) else repr(v)   # repr: round-trips exactly
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, list):
+        return "[" + ", ".join(_value(x) for x in v) + "]"
+    raise ParameterError(f"no TOML form for {v!r}")
+
+
+def dumps(s: Scenario) -> str:
+    """TOML text of a scenario (tomllib reads it back to an equal scenario)."""
+    d = to_dict(s)
+    lines = [f"name = {_value(d['name'])}", ""]
+
+    def emit(header, table):
+        lines.append(header)
+        subtables = []
+        for k, v in table.items():
+            if isinstance(v, dict):
+                subtables.append((k, v))
+            else:
+                lines.append(f"{k} = {_value(v)}")
+        lines.append("")
+        return subtables
+
+    for key in ("hub", "end", "scales"):
+        emit(f"[{key}]", d[key])
+    for b in d["boom"]:
+        for k, v in emit("[[boom]]", b):
+            emit(f"[boom.{k}]", v)
+    return "\n".join(lines)
+
+
+def write(s: Scenario, path) -> None:
+    text = dumps(s)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)

@@ -1,0 +1,342 @@
+"""Assembly of a Scenario (boomdeploy.scenario) into an Exudyn system.
+
+Each boom = ``n_el`` ``ObjectANCFCable2D`` elements along its start direction, a point mass and
+rotary inertia on the tip node, a pin to the hub, its root drive and its latch (both connectors
+between the hub's rigid marker and the root node's rigid marker).
+
+Exudyn conventions used here (checked by tests/test_models.py and tests/test_scenario.py):
+- a ``MarkerNodeRigid`` on a ``NodePoint2DSlope1`` has the orientation of the slope vector,
+  angle atan2(slope_y, slope_x);
+- ``ObjectConnectorTorsionalSpringDamper`` with ``rotationMarker0`` = the boom's lock direction
+  in the hub frame measures alpha, the root slope's angle from the lock direction, and applies
+  the moment -stiffness (alpha - offset) - damping alpha_dot about +z to the root.  With
+  theta = lock_angle + sense alpha, the spring T = kbar (neutral - theta) - c theta_dot in the
+  theta sense is offset = sense (neutral - lock_angle); a user torque function returns
+  -sense T(theta, theta_dot, t);
+- ``CoordinateConstraint`` holds factor1 q_m1 - q_m0 = offset(t).
+- the tip's rotary inertia J is a constant mass J on both tip slope coordinates: the kinetic
+  energy J |slope'|^2 / 2 is J phi'^2 / 2 while the slope keeps unit length (an inextensible
+  cable: its axial strain is ~1e-6, models.build.AXIAL_STRAIN).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import exudyn as exu
+import numpy as np
+from exudyn.itemInterface import (CoordinateConstraint, MarkerBodyPosition, MarkerBodyRigid, MarkerNodeCoordinate,
+                                  MarkerNodePosition, MarkerNodeRigid, NodePoint2DSlope1, NodePointGround,
+                                  NodeRigidBody2D, ObjectANCFCable2D, ObjectConnectorTorsionalSpringDamper,
+                                  ObjectGenericODE2, ObjectGround, ObjectJointGeneric, ObjectJointRevolute2D,
+                                  ObjectRigidBody2D, SensorBody, SensorNode, SensorObject)
+
+from boomdeploy.case import ParameterError
+from boomdeploy import scenario as S
+
+DEFAULT_AXIAL_FACTOR = 1e5
+"""EA L^2 / EI of a boom whose EA is not given (an axial strain ~1e-5 of the bending scale)."""
+
+_DIFF_STEP = 1e-6
+"""Relative step of the central differences that give a prescribed hub's start velocity."""
+
+
+def axial_stiffness(b: S.Boom) -> float:
+    """EA of boom b: its own, or DEFAULT_AXIAL_FACTOR EI / L^2."""
+    return b.EA if b.EA is not None else DEFAULT_AXIAL_FACTOR * b.EI / b.length**2
+
+
+def _clean(x: float) -> float:
+    """cos(pi/2) is 6e-17, not 0: round-off of that size is removed so that axis-aligned frames
+    are exact (the memo's booms along +y, locking along +-x)."""
+    return 0.0 if abs(x) < 1e-15 else x
+
+
+def rot90(d):
+    """d turned by +90 degrees."""
+    return (-d[1], d[0])
+
+
+def turned(d, angle: float, sense: int = 1):
+    """Unit vector d turned by ``angle`` in ``sense`` (+1 counter-clockwise)."""
+    c, s = _clean(math.cos(angle)), _clean(sense * math.sin(angle))
+    n = rot90(d)
+    return (c * d[0] + s * n[0], c * d[1] + s * n[1])
+
+
+def frame(d) -> np.ndarray:
+    """3x3 rotation whose x axis is the unit vector d (plane rotation about z)."""
+    return np.array([[d[0], -d[1], 0.0], [d[1], d[0], 0.0], [0.0, 0.0, 1.0]])
+
+
+class LawCall:
+    """A root-drive law as Exudyn's torque user function.  Exudyn turns an exception raised in a
+    user function into a failed solve; so the law's own error (a ParameterError naming the law)
+    is kept in ``error`` and raised by the runner once Exudyn returns."""
+
+    def __init__(self, law, lock_angle: float, sense: int):
+        self.law, self.lock_angle, self.sense, self.error = law, lock_angle, sense, None
+
+    def __call__(self, mbs, t, itemIndex, rotation, angularVelocity, stiffness, damping, offset):
+        theta, theta_dot = self.lock_angle + self.sense * rotation, self.sense * angularVelocity
+        try:
+            return -self.sense * self.law(theta, theta_dot, t)
+        except ParameterError as err:
+            self.error = self.error or err
+            raise
+
+
+@dataclass
+class BoomItems:
+    """Item numbers and geometry of one boom in the Exudyn system."""
+
+    index: int
+    boom: S.Boom
+    direction: tuple      # start direction in the hub frame (unit)
+    lock_direction: tuple # direction at lock-up in the hub frame (unit)
+    nodes: list
+    elements: list
+    drive: int | None     # drive connector (None: no drive)
+    lock: int | None      # latch object (None: NoLatch)
+    law: LawCall | None
+    refs: list            # reference coordinates of the nodes (x, y, slope_x, slope_y)
+    dref: tuple           # direction of the reference configuration (world)
+    sensors: dict         # name -> sensor number (stored internally, every step of a solve)
+
+    @property
+    def sense(self) -> int:
+        return self.boom.sense
+
+
+def root_angle(b: BoomItems, root, root_t, hub, hub_t):
+    """theta and theta_dot of boom b relative to the hub, from the root node's coordinates and
+    rates (displacements from the reference) and the hub's (x, y, angle) and rates: theta is the
+    angle from the boom's start direction (carried by the hub) to the root slope, in its sense."""
+    sx, sy = b.refs[0][2] + root[2], b.refs[0][3] + root[3]
+    d = turned(b.direction, hub[2])
+    theta = b.sense * math.atan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy)
+    theta_dot = b.sense * ((sx * root_t[3] - sy * root_t[2]) / (sx * sx + sy * sy) - hub_t[2])
+    return theta, theta_dot
+
+
+def tip_deflection(b: BoomItems, root, tip, theta, hub) -> float:
+    """The memo's w of boom b (not over L): (r_tip - r_root) . e2, e2 the normal of the root
+    tangent e1 (memo eqs A4-A5), positive when the tip lags behind the root's rotation."""
+    L = b.boom.length
+    dx = L * b.dref[0] + tip[0] - root[0]
+    dy = L * b.dref[1] + tip[1] - root[1]
+    e2 = rot90(turned(turned(b.direction, hub[2]), theta, b.sense))
+    return -b.sense * (e2[0] * dx + e2[1] * dy)
+
+
+@dataclass
+class Model:
+    """An assembled Exudyn system plus the item numbers the runner reads.  ``spec``: the memo's
+    builder Spec it came from (models.build), None for other scenarios."""
+
+    scenario: S.Scenario
+    SC: object
+    mbs: object
+    booms: list
+    hub_node: int | None     # None: fixed hub (ground)
+    hub_sensors: dict        # "pose", "rate" -> sensor numbers (empty for a fixed hub)
+    spec: object = None
+
+    @property
+    def boom(self) -> BoomItems:
+        return self.booms[0]
+
+    @property
+    def hub_y_index(self) -> int | None:
+        return None if self.hub_node is None else int(self.node_indices(self.hub_node)[1])
+
+    def coordinates(self, configuration=exu.ConfigurationType.Current):
+        sd = self.mbs.systemData
+        return (sd.GetODE2Coordinates(configuration=configuration),
+                sd.GetODE2Coordinates_t(configuration=configuration))
+
+    def set_initial(self, q, v) -> None:
+        """Start state of the next solve; also the current one, where Exudyn linearizes."""
+        sd = self.mbs.systemData
+        for c in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
+            sd.SetODE2Coordinates(q, configuration=c)
+            sd.SetODE2Coordinates_t(v, configuration=c)
+
+    def node_indices(self, node: int) -> np.ndarray:
+        return np.asarray(self.mbs.systemData.GetNodeLTGODE2(node))
+
+    def hub_pose(self, q, v):
+        """(x, y, angle) of the hub and their rates (zeros for a fixed hub)."""
+        if self.hub_node is None:
+            return np.zeros(3), np.zeros(3)
+        i = self.node_indices(self.hub_node)
+        return np.asarray(q)[i], np.asarray(v)[i]
+
+    def root_angle(self, b: BoomItems, q, v):
+        """theta and theta_dot of boom b relative to the hub (see ``root_angle``)."""
+        i = self.node_indices(b.nodes[0])
+        hub, hub_t = self.hub_pose(q, v)
+        return root_angle(b, np.asarray(q)[i], np.asarray(v)[i], hub, hub_t)
+
+    def tip_deflection(self, b: BoomItems, q, theta: float) -> float:
+        i0, it = self.node_indices(b.nodes[0]), self.node_indices(b.nodes[-1])
+        return tip_deflection(b, np.asarray(q)[i0], np.asarray(q)[it], theta, self.hub_pose(q, q)[0])
+
+    def outputs(self, q, v):
+        """The memo's outputs of boom A: theta, dtheta/dtau, v/L (the root's y displacement), w/L."""
+        b = self.boom
+        theta, theta_dot = self.root_angle(b, q, v)
+        i0 = self.node_indices(b.nodes[0])
+        L = b.boom.length
+        return theta, theta_dot, q[i0[1]] / L, self.tip_deflection(b, q, theta) / L
+
+    def set_locked(self, b: BoomItems, locked: bool) -> None:
+        """Boom b deploying (drive on, latch off) or locked (latch on; drive off unless NoLatch)."""
+        if b.lock is not None:
+            self.mbs.SetObjectParameter(b.lock, "activeConnector", locked)
+        if b.drive is not None:
+            self.mbs.SetObjectParameter(b.drive, "activeConnector", not locked or b.lock is None)
+
+    def set_deployed(self, locked: bool) -> None:
+        for b in self.booms:
+            self.set_locked(b, locked or b.boom.clamped)
+
+    def law_error(self) -> ParameterError | None:
+        """The first error a drive law raised inside Exudyn (None: none)."""
+        for b in self.booms:
+            if b.law is not None and b.law.error is not None:
+                return b.law.error
+        return None
+
+
+def assemble(sc: S.Scenario, spec=None) -> Model:
+    """The Exudyn system of scenario ``sc`` in its start configuration (booms straight, at rest
+    relative to the hub)."""
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    ground = mbs.AddObject(ObjectGround())
+    ground_node = mbs.AddNode(NodePointGround())
+    ground_coord = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
+    hub = sc.hub
+    L_max = max(b.length for b in sc.booms)
+
+    def fix(marker, **kw):
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, marker], **kw))
+
+    if isinstance(hub, S.FixedHub):
+        hub_node, hub_body = None, ground
+        hub_coords = [ground_coord, ground_coord]
+        hub_rigid = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground))
+    else:
+        if isinstance(hub, S.FreeHub):
+            mass, inertia = hub.mass, hub.inertia
+        elif isinstance(hub, S.GuidedHub):   # it does not turn: the inertia only conditions the matrix
+            mass, inertia = hub.mass, 0.5 * hub.mass * (0.1 * L_max) ** 2
+        else:                                 # prescribed: mass and inertia only condition the matrix
+            mass = sum(b.mass for b in sc.booms)
+            inertia = mass * L_max**2
+        hub_node = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0]))
+        hub_body = mbs.AddObject(ObjectRigidBody2D(nodeNumber=hub_node, mass=mass, inertia=inertia))
+        hub_coords = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=c)) for c in (0, 1, 2)]
+        hub_rigid = mbs.AddMarker(MarkerNodeRigid(nodeNumber=hub_node))
+        if isinstance(hub, S.GuidedHub):
+            d = hub.direction
+            if d[0] == 0.0 or d[1] == 0.0:   # along an axis: the other coordinate is fixed
+                fix(hub_coords[0 if d[0] == 0.0 else 1])
+            elif abs(d[1]) >= abs(d[0]):     # x = (d_x / d_y) y
+                mbs.AddObject(CoordinateConstraint(markerNumbers=[hub_coords[0], hub_coords[1]], factor1=d[0] / d[1]))
+            else:
+                mbs.AddObject(CoordinateConstraint(markerNumbers=[hub_coords[1], hub_coords[0]], factor1=d[1] / d[0]))
+            fix(hub_coords[2])
+        elif isinstance(hub, S.PrescribedHub):
+            for c, f in zip(hub_coords, (hub.x, hub.y, hub.angle)):
+                fix(c, offsetUserFunction=_offset(f))
+    start = start_pose(hub)
+    booms = [_add_boom(mbs, i, b, start, hub, hub_body, hub_coords, hub_rigid, ground)
+             for i, b in enumerate(sc.booms)]
+    hub_sensors = {} if hub_node is None else {
+        name: _sensor(mbs, SensorNode, nodeNumber=hub_node, outputVariableType=o)
+        for name, o in (("pose", exu.OutputVariableType.Coordinates), ("rate", exu.OutputVariableType.Coordinates_t))}
+    mbs.Assemble()
+    return Model(scenario=sc, SC=SC, mbs=mbs, booms=booms, hub_node=hub_node, hub_sensors=hub_sensors, spec=spec)
+
+
+def _sensor(mbs, item, **kw):
+    return mbs.AddSensor(item(storeInternal=True, writeToFile=False, **kw))
+
+
+def _offset(f):
+    def offset(mbs, t, itemNumber, lOffset):
+        return f(t)
+    return offset
+
+
+def start_pose(hub):
+    """(x, y, angle) of the hub at t = 0 and their rates."""
+    if not isinstance(hub, S.PrescribedHub):
+        return np.zeros(3), np.zeros(3)
+    fs = (hub.x, hub.y, hub.angle)
+    h = _DIFF_STEP
+    return (np.array([f(0.0) for f in fs]), np.array([(f(h) - f(-h)) / (2 * h) for f in fs]))
+
+
+def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, hub_rigid, ground) -> BoomItems:
+    (x0, y0, phi0), _ = start
+    d = b.direction
+    dw = turned(d, phi0)                      # start direction in the world
+    rw = turned(b.root, phi0) if any(b.root) else (0.0, 0.0)
+    h = b.length / b.n_el
+    refs = [[x0 + rw[0] + i * h * dw[0], y0 + rw[1] + i * h * dw[1], dw[0], dw[1]] for i in range(b.n_el + 1)]
+    nodes = [mbs.AddNode(NodePoint2DSlope1(referenceCoordinates=r)) for r in refs]
+    EA = axial_stiffness(b)
+    elements = [mbs.AddObject(ObjectANCFCable2D(
+        nodeNumbers=[nodes[i], nodes[i + 1]], length=h, massPerLength=b.mass_per_length,
+        bendingStiffness=b.EI, axialStiffness=EA)) for i in range(b.n_el)]
+    if b.tip_mass > 0 or b.tip_inertia > 0:   # constant mass matrix on the tip node (module docstring)
+        M = np.diag([b.tip_mass, b.tip_mass, b.tip_inertia, b.tip_inertia])
+        mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[-1]], massMatrix=M,
+                                        stiffnessMatrix=np.zeros((4, 4)), dampingMatrix=np.zeros((4, 4))))
+    turns = not isinstance(hub, (S.FixedHub, S.GuidedHub))
+    if turns and any(b.root):   # a root off the reference point of a turning hub: a revolute joint
+        mbs.AddObject(ObjectJointRevolute2D(markerNumbers=[
+            mbs.AddMarker(MarkerBodyPosition(bodyNumber=hub_body, localPosition=[b.root[0], b.root[1], 0.0])),
+            mbs.AddMarker(MarkerNodePosition(nodeNumber=nodes[0]))]))
+    else:                       # the root moves with the hub's coordinates: pinned coordinate-wise
+        for c in (0, 1):
+            root_c = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nodes[0], coordinate=c))
+            mbs.AddObject(CoordinateConstraint(markerNumbers=[hub_coords[c], root_c]))
+    root = mbs.AddMarker(MarkerNodeRigid(nodeNumber=nodes[0]))
+    lock_dir = turned(d, b.lock_angle, b.sense)
+    R = frame(lock_dir)
+    drive, law = None, None
+    dr = b.drive
+    if isinstance(dr, S.SpringDrive):
+        neutral = b.lock_angle if dr.neutral is None else dr.neutral
+        drive = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
+            markerNumbers=[hub_rigid, root], rotationMarker0=R, stiffness=dr.stiffness, damping=dr.damping,
+            offset=b.sense * (neutral - b.lock_angle)))
+    elif isinstance(dr, (S.TorqueDrive, S.LawDrive)):
+        f = dr.law if isinstance(dr, S.LawDrive) else (lambda theta, theta_dot, t, T=dr.torque: T)
+        law = LawCall(f, b.lock_angle, b.sense)
+        drive = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
+            markerNumbers=[hub_rigid, root], rotationMarker0=R, stiffness=0.0, damping=0.0,
+            springTorqueUserFunction=law))
+    lock = None
+    if isinstance(b.latch, S.RigidLatch):
+        lock = mbs.AddObject(ObjectJointGeneric(markerNumbers=[hub_rigid, root], rotationMarker0=R,
+                                                constrainedAxes=[0, 0, 0, 0, 0, 1], activeConnector=False))
+    elif isinstance(b.latch, S.SpringLatch):
+        lock = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
+            markerNumbers=[hub_rigid, root], rotationMarker0=R, stiffness=b.latch.stiffness,
+            damping=b.latch.damping, activeConnector=False))
+    Out = exu.OutputVariableType
+    sensors = {"root": _sensor(mbs, SensorNode, nodeNumber=nodes[0], outputVariableType=Out.Coordinates),
+               "root_t": _sensor(mbs, SensorNode, nodeNumber=nodes[0], outputVariableType=Out.Coordinates_t),
+               "tip": _sensor(mbs, SensorNode, nodeNumber=nodes[-1], outputVariableType=Out.Coordinates),
+               "curvature": _sensor(mbs, SensorBody, bodyNumber=elements[0], localPosition=[0.0, 0.0, 0.0],
+                                    outputVariableType=Out.CurvatureLocal)}
+    if lock is not None:
+        sensors["lock"] = _sensor(mbs, SensorObject, objectNumber=lock, outputVariableType=Out.TorqueLocal)
+    items = BoomItems(index=index, boom=b, direction=d, lock_direction=lock_dir, nodes=nodes, elements=elements,
+                      drive=drive, lock=lock, law=law, refs=refs, dref=dw, sensors=sensors)
+    return items
