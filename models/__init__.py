@@ -5,8 +5,8 @@
 docs/models.md).
 """
 from .accuracy import Accuracy, Discretisation, deploy
-from .build import Latch, Model, Spec, Units, axial_factor_for, build_model, spec, units
-from .run import simulate
+from .build import Latch, Model, Spec, Units, axial_factor_for, build_model, memo_scenario, scenario_of, spec, units
+from .run import Run, run_stages, simulate
 
 __all__ = ["deploy", "Accuracy", "Discretisation", "simulate", "spec", "build_model", "Spec", "Latch", "Model",
-           "Units", "units", "axial_factor_for"]
+           "Units", "units", "axial_factor_for", "memo_scenario", "scenario_of", "run_stages", "Run"]

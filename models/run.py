@@ -345,15 +345,39 @@ def _drive_torque_at_rest(b: A.BoomItems) -> float:
     return 0.0
 
 
+def _rigid_modes(model: A.Model) -> list:
+    """Motions of the whole system as one rigid body that the hub allows, at the start state
+    (hub at the origin): x and y translations and the rotation about the hub's reference point
+    for a free hub, the translation along the guide for a guided hub, none for a fixed or
+    prescribed one."""
+    hub = model.scenario.hub
+    n = model.mbs.systemData.ODE2Size()
+    if isinstance(hub, (S.FixedHub, S.PrescribedHub)):
+        return []
+    ux, uy, ur = np.zeros(n), np.zeros(n), np.zeros(n)
+    i = model.node_indices(model.hub_node)
+    ux[i[0]], uy[i[1]], ur[i[2]] = 1.0, 1.0, 1.0
+    for b in model.booms:
+        for node, r in zip(b.nodes, b.refs):
+            j = model.node_indices(node)
+            ux[j[0]], uy[j[1]] = 1.0, 1.0
+            ur[j] = [-r[1], r[0], -r[3], r[2]]
+    if isinstance(hub, S.GuidedHub):
+        return [hub.direction[0] * ux + hub.direction[1] * uy]
+    return [ux, uy, ur]
+
+
 def _set_pendulum_start_acceleration(model: A.Model) -> None:
-    """Start accelerations from rest: the rigid-boom rotation part of the consistent ones.
+    """Start accelerations from rest: the rigid-boom part of the consistent ones.
 
     The consistent a_0 = M^-1 F is singular at the root on fine meshes (see ``settings``), zero
     a_0 instead makes generalized-alpha's first step miss the pendulum's acceleration, a time
-    shift O(dtau) of the whole deployment.  So a_0 = U (U^T M U)^-1 U^T F with the columns of U the
-    rigid rotation of each deploying boom about its root (nodes: d/dtheta of the straight boom's
-    positions and slope): the Galerkin projection of M a = F onto those modes, zero in the
-    flexible modes; U^T F is each boom's drive torque at rest.
+    shift O(dtau) of the whole deployment.  So a_0 = U (U^T M U)^-1 U^T F, the Galerkin projection
+    of M a = F onto the columns of U: the rigid rotation of each deploying boom about its root
+    (nodes: d/dtheta of the straight boom's positions and slope; U^T F is its drive's torque at
+    rest) and the rigid motions of the whole system that the hub allows (U^T F = 0: the drives
+    are internal), so that a_0 carries no momentum the forces do not give (zero in the flexible
+    modes).  In the memo's symmetric cases the latter decouple from the booms' rotations.
     """
     booms = [b for b in model.booms if not b.boom.clamped]
     if not booms:
@@ -361,15 +385,21 @@ def _set_pendulum_start_acceleration(model: A.Model) -> None:
     sd = model.mbs.systemData
     ss = settings(1.0, 0.0, 1.0, 0.8)
     M = np.asarray(model.mbs.ComputeLinearizedSystem(ss)[0])
-    U = np.zeros((sd.ODE2Size(), len(booms)))
-    for j, b in enumerate(booms):
+    columns, F = [], []
+    for b in booms:
+        u = np.zeros(sd.ODE2Size())
         h = b.boom.length / b.boom.n_el
         n = A.rot90(b.dref)
         t = (b.sense * n[0], b.sense * n[1])   # d/dtheta of the direction
         for i, node in enumerate(b.nodes):
-            U[model.node_indices(node), j] = [i * h * t[0], i * h * t[1], t[0], t[1]]
-    F = np.array([_drive_torque_at_rest(b) for b in booms])
-    a0 = U @ np.linalg.solve(U.T @ M @ U, F)
+            u[model.node_indices(node)] = [i * h * t[0], i * h * t[1], t[0], t[1]]
+        columns.append(u)
+        F.append(_drive_torque_at_rest(b))
+    for u in _rigid_modes(model):
+        columns.append(u)
+        F.append(0.0)
+    U = np.array(columns).T
+    a0 = U @ np.linalg.solve(U.T @ M @ U, np.array(F))
     for c in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
         sd.SetODE2Coordinates_tt(a0.tolist(), configuration=c)
 

@@ -1,0 +1,267 @@
+"""Scenarios: validation, TOML, the memo's case as a scenario, and physics of general scenarios
+(coarse meshes, short runs)."""
+import math
+
+import exudyn as exu
+import numpy as np
+import pytest
+from exudyn.itemInterface import (CoordinateConstraint, MarkerBodyRigid, MarkerNodeCoordinate, MarkerNodeRigid,
+                                  NodePoint2DSlope1, NodePointGround, NodeRigidBody2D, ObjectANCFCable2D,
+                                  ObjectConnectorTorsionalSpringDamper, ObjectGenericODE2, ObjectGround,
+                                  ObjectRigidBody2D)
+
+from boomdeploy import Case, ParameterError
+from boomdeploy import scenario as S
+from boomdeploy.models import assembly as A
+from boomdeploy.models import build_model, memo_scenario, run, spec
+
+
+def boom(**kw):
+    base = dict(length=1.0, EI=1.0, mass_per_length=3.0, tip_mass=1.0, n_el=4, EA=1e5, drive=S.SpringDrive(1.0))
+    base.update(kw)
+    return S.Boom(**base)
+
+
+# --- the description ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("make, name", [
+    (lambda: boom(length=-1.0), r"boom\[0\]\.length"),
+    (lambda: boom(EI=float("nan")), r"boom\[0\]\.EI"),
+    (lambda: boom(tip_mass=-0.1), r"boom\[0\]\.tip_mass"),
+    (lambda: boom(direction=(0.0, 0.0)), r"boom\[0\]\.direction"),
+    (lambda: boom(sense=2), r"boom\[0\]\.sense"),
+    (lambda: boom(lock_angle=4.0), r"boom\[0\]\.lock_angle"),
+    (lambda: boom(n_el=0), r"boom\[0\]\.n_el"),
+    (lambda: boom(drive=S.SpringDrive(-1.0)), r"boom\[0\]\.drive\.stiffness"),
+    (lambda: boom(drive=S.LawDrive("(pi/2 - theta)**1.5 + bogus")), r"boom\[0\]\.drive\.law.*bogus"),
+    (lambda: boom(drive=S.LawDrive("theta +")), r"boom\[0\]\.drive\.law"),
+    (lambda: boom(drive="spring"), r"boom\[0\]\.drive"),
+    (lambda: boom(latch=S.SpringLatch(0.0)), r"boom\[0\]\.latch\.stiffness"),
+])
+def test_bad_boom_names_the_field(make, name):
+    with pytest.raises(ParameterError, match=name):
+        S.Scenario(hub=S.FixedHub(), booms=(make(),), end=S.End(1.0))
+
+
+@pytest.mark.parametrize("kw, name", [
+    (dict(hub=S.FreeHub(mass=1.0, inertia=0.0)), r"hub\.inertia"),
+    (dict(hub=S.GuidedHub(mass=-1.0)), r"hub\.mass"),
+    (dict(hub=S.PrescribedHub(angle="omega*t")), r"hub\.angle.*omega"),
+    (dict(hub="fixed"), "hub"),
+    (dict(booms=()), "booms"),
+    (dict(end=S.End(0.0)), r"end\.time"),
+    (dict(end=S.End(1.0, event="locked")), r"end\.event"),
+])
+def test_bad_scenario_names_the_field(kw, name):
+    args = dict(hub=S.FixedHub(), booms=(boom(),), end=S.End(1.0))
+    args.update(kw)
+    with pytest.raises(ParameterError, match=name):
+        S.Scenario(**args)
+
+
+def tri_boom():
+    return S.Scenario(
+        hub=S.FreeHub(mass=2.0, inertia=0.3), name="tri",
+        booms=tuple(boom(root=(0.1 * math.cos(a), 0.1 * math.sin(a)), direction=(math.cos(a), math.sin(a)),
+                         drive=S.LawDrive("2*(pi/2 - theta) - 0.1*theta_dot"), latch=S.SpringLatch(50.0, 0.5))
+                    for a in (0.0, 2 * math.pi / 3, 4 * math.pi / 3)),
+        end=S.End(5.0, event="all-locked", after=1.0), scales=S.Scales(time=0.5))
+
+
+def test_toml_round_trip(tmp_path):
+    sc = tri_boom()
+    S.write(sc, tmp_path / "tri.toml")
+    back = S.read(tmp_path / "tri.toml")
+    assert back == sc
+    assert S.loads(S.dumps(memo_scenario(Case(k=0.5, m_R=2.0), full=True))) == memo_scenario(Case(k=0.5, m_R=2.0),
+                                                                                               full=True)
+
+
+def test_toml_errors_name_the_key():
+    text = S.dumps(tri_boom())
+    with pytest.raises(ParameterError, match=r"boom\[0\].*stifness"):
+        S.loads(text.replace("EI = 1.0", "EI = 1.0\nstifness = 3.0", 1))
+    with pytest.raises(ParameterError, match=r"hub\.kind"):
+        S.loads(text.replace('kind = "free"', 'kind = "floating"'))
+    with pytest.raises(ParameterError, match="TOML"):
+        S.loads("[hub\nkind = 1")
+    with pytest.raises(ParameterError, match="Python function"):
+        S.dumps(S.Scenario(hub=S.FixedHub(), booms=(boom(drive=S.LawDrive(lambda th, thd, t: 1.0)),), end=S.End(1)))
+
+
+def test_a_law_that_turns_complex_names_itself():
+    sc = S.Scenario(hub=S.FixedHub(), booms=(boom(drive=S.LawDrive("0.5*(pi/2 - theta)**1.5")),),
+                    end=S.End(5.0, event="all-locked"))
+    with pytest.raises(ParameterError, match=r"boom\[0\]\.drive\.law = '0\.5\*\(pi/2 - theta\)\*\*1\.5' failed at theta"):
+        run.run_stages(A.assemble(sc), dt=5e-3)
+
+
+# --- the memo's case is one scenario ------------------------------------------------------------
+
+def memo_half_by_hand(case, n_el):
+    """The memo's half model written directly in Exudyn (independent of the scenario code): boom
+    along +y on a hub guided along y (fixed for m_R = inf), spring to +x, scaled units."""
+    m_boom = case.k / case.H1
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    ground = mbs.AddObject(ObjectGround())
+    gnode = mbs.AddNode(NodePointGround())
+    gc = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0))
+    if case.fixed_hub:
+        hub_c, hub_r = [gc, gc], mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground))
+    else:
+        m = case.m_R * m_boom
+        hub = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0]))
+        mbs.AddObject(ObjectRigidBody2D(nodeNumber=hub, mass=m, inertia=0.5 * m * 0.1**2))
+        hub_c = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub, coordinate=c)) for c in (0, 1)]
+        hub_r = mbs.AddMarker(MarkerNodeRigid(nodeNumber=hub))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[gc, hub_c[0]]))
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[gc, mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub,
+                                                                                                   coordinate=2))]))
+    h = 1.0 / n_el
+    nodes = [mbs.AddNode(NodePoint2DSlope1(referenceCoordinates=[0.0, i * h, 0.0, 1.0])) for i in range(n_el + 1)]
+    for i in range(n_el):
+        mbs.AddObject(ObjectANCFCable2D(nodeNumbers=[nodes[i], nodes[i + 1]], length=h, massPerLength=m_boom,
+                                        bendingStiffness=1.0, axialStiffness=case.k / 3e-6))
+    mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[-1]], massMatrix=np.diag([case.m_T * m_boom] * 2 + [0, 0]),
+                                    stiffnessMatrix=np.zeros((4, 4)), dampingMatrix=np.zeros((4, 4))))
+    for c in (0, 1):
+        mbs.AddObject(CoordinateConstraint(markerNumbers=[hub_c[c], mbs.AddMarker(
+            MarkerNodeCoordinate(nodeNumber=nodes[0], coordinate=c))]))
+    mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
+        markerNumbers=[hub_r, mbs.AddMarker(MarkerNodeRigid(nodeNumber=nodes[0]))], stiffness=case.k,
+        damping=2 * case.zeta * case.k))
+    mbs.Assemble()
+    return mbs
+
+
+@pytest.mark.parametrize("case", [Case(k=2.0, zeta=0.05), Case(k=0.5, m_R=1.5, zeta=0.02)])
+def test_memo_scenario_reproduces_an_exudyn_script_of_the_half_model(case):
+    """Same settings, 200 fixed steps from rest: every coordinate agrees to 1e-12."""
+    model = build_model(spec(case, n_el=4))
+    by_hand = memo_half_by_hand(case, 4)
+    states = []
+    for mbs in (model.mbs, by_hand):
+        ss = run.settings(2e-3, 0.0, 0.4, 0.8, scenario=model.scenario)
+        exu.MainSolverImplicitSecondOrder().SolveSystem(mbs, ss)
+        states.append(np.array(mbs.systemData.GetODE2Coordinates()))
+    assert np.max(np.abs(states[0])) > 0.1
+    np.testing.assert_allclose(states[0], states[1], rtol=0, atol=1e-12)
+
+
+def test_symmetric_scenario_equals_the_half_model(monkeypatch):
+    """Two mirror booms on a free hub, the pair turned by 30 degrees (no axis is special), against
+    the half model: one boom on a hub guided along the symmetry axis with half the hub mass.  Two
+    different systems: Newton is converged far below the 1e-9 compared (the default 1e-6 relative
+    tolerance leaves ~3e-8 between them)."""
+    monkeypatch.setattr(run, "_NEWTON_RTOL", 1e-10)
+    a = math.radians(30.0)
+    axis = (-math.sin(a), math.cos(a))
+    b = boom(direction=axis, drive=S.SpringDrive(1.0, 0.05))
+    end = S.End(4.0, event="all-locked")
+    full = S.Scenario(hub=S.FreeHub(mass=3.0, inertia=0.2), booms=(b, S.Boom(**{**b.__dict__, "sense": 1})), end=end)
+    half = S.Scenario(hub=S.GuidedHub(mass=1.5, direction=axis), booms=(b,), end=end)
+    rf, rh = (run.run_stages(A.assemble(sc), dt=2e-3) for sc in (full, half))
+    assert [x.boom for x in rf.lockups] == [0, 1] and len(rh.lockups) == 1
+    for x in rf.lockups:
+        assert x.time == pytest.approx(rh.lockups[0].time, abs=1e-9)
+        assert x.w == pytest.approx(rh.lockups[0].w, abs=1e-9)
+    hub = rh.stages[0].data["hub.pose"][-1, 1:3]
+    assert np.hypot(*hub) > 0.01                                          # the hub moved ...
+    assert abs(hub[0] * axis[1] - hub[1] * axis[0]) < 1e-12               # ... along its guide
+    np.testing.assert_allclose(rf.stages[0].data["hub.pose"][-1, 1:3], hub, atol=1e-9)
+
+
+def test_three_equal_booms_on_a_fixed_hub_are_the_single_boom(monkeypatch):
+    monkeypatch.setattr(run, "_NEWTON_RTOL", 1e-10)   # as above: two systems, compared to 1e-8
+    single = S.Scenario(hub=S.FixedHub(), booms=(boom(),), end=S.End(4.0, event="all-locked"))
+    tri = S.Scenario(hub=S.FixedHub(), end=S.End(4.0, event="all-locked"),
+                     booms=tuple(boom(root=(0.2 * math.cos(a), 0.2 * math.sin(a)), direction=(math.cos(a), math.sin(a)))
+                                 for a in (0.3, 0.3 + 2 * math.pi / 3, 0.3 + 4 * math.pi / 3)))
+    one = run.run_stages(A.assemble(single), dt=2e-3).lockups[0]
+    three = run.run_stages(A.assemble(tri), dt=2e-3).lockups
+    assert sorted(x.boom for x in three) == [0, 1, 2]
+    for x in three:
+        assert x.time == pytest.approx(one.time, abs=1e-8)
+        assert x.w == pytest.approx(one.w, abs=1e-8)
+        assert x.theta_dot == pytest.approx(one.theta_dot, abs=1e-6)
+
+
+def unequal_on_free_hub(damping=0.0, latch=S.RigidLatch()):
+    return S.Scenario(
+        hub=S.FreeHub(mass=2.0, inertia=0.3), end=S.End(2.0),
+        booms=(boom(root=(0.1, 0.0), direction=(0, 1), sense=-1, drive=S.SpringDrive(1.0, damping), latch=latch),
+               boom(length=0.7, tip_mass=0.3, root=(-0.1, 0.05), direction=(-1, 1), sense=1,
+                    drive=S.SpringDrive(2.0, damping), latch=latch),
+               boom(length=1.2, mass_per_length=1.0, root=(0.0, -0.1), direction=(0, -1), sense=-1,
+                    drive=S.TorqueDrive(1.5), latch=S.SpringLatch(30.0))))
+
+
+def momenta(model, q, v, M):
+    """Linear momentum (x, y) and angular momentum about the origin: u^T M v for the rigid motions u
+    of the whole system at configuration q (M is constant: cables, point masses, rigid hub)."""
+    n = len(q)
+    ux, uy, ur = np.zeros(n), np.zeros(n), np.zeros(n)
+    i = model.node_indices(model.hub_node)
+    ux[i[0]], uy[i[1]], ur[i] = 1.0, 1.0, [-q[i[1]], q[i[0]], 1.0]
+    for b in model.booms:
+        for node, ref in zip(b.nodes, b.refs):
+            j = model.node_indices(node)
+            x = np.array(ref) + q[j]
+            ux[j[0]], uy[j[1]], ur[j] = 1.0, 1.0, [-x[1], x[0], -x[3], x[2]]
+    return np.array([ux @ M @ v, uy @ M @ v, ur @ M @ v])
+
+
+def record_momenta(monkeypatch, model):
+    ss = run.settings(1.0, 0.0, 1.0, 0.8)
+    M = np.asarray(model.mbs.ComputeLinearizedSystem(ss)[0])
+    out = []
+    call = run.StepWatch.__call__
+
+    def watched(self, mbs, t):
+        sd = mbs.systemData
+        q, v = np.array(sd.GetODE2Coordinates()), np.array(sd.GetODE2Coordinates_t())
+        out.append([*momenta(model, q, v, M), 0.5 * v @ M @ v])
+        return call(self, mbs, t)
+
+    monkeypatch.setattr(run.StepWatch, "__call__", watched)
+    return out
+
+
+def test_unequal_booms_on_a_free_hub_lock_at_different_times_and_keep_linear_momentum(monkeypatch):
+    model = A.assemble(unequal_on_free_hub())
+    rec = record_momenta(monkeypatch, model)
+    r = run.run_stages(model, dt=2e-3)
+    times = [x.time for x in r.lockups]
+    assert [x.boom for x in r.lockups] == [1, 2, 0] and min(np.diff(times)) > 0.05
+    for x, stage in zip(r.lockups, r.stages):   # each located to full precision, relative to the hub
+        b = model.booms[x.boom]
+        hub = stage.data["hub.pose"][-1, 1:]
+        hub_t = stage.data["hub.rate"][-1, 1:]
+        theta = A.root_angle(b, stage.data[f"{b.index}.root"][-1, 1:], stage.data[f"{b.index}.root_t"][-1, 1:],
+                             hub, hub_t)[0]
+        assert theta == pytest.approx(b.boom.lock_angle, abs=1e-12)
+    assert abs(r.stages[-1].data["hub.pose"][-1, 3]) > 0.05                # the hub turned
+    P = np.array(rec)
+    scale = np.sqrt(2 * P[:, 3].max() * sum(b.mass + b.tip_mass for b in model.scenario.booms))
+    assert np.max(np.abs(P[:, :2])) < 1e-9 * scale
+    assert len(r.stages) == 4
+
+
+def test_free_hub_angular_momentum_converges_with_the_step(monkeypatch):
+    """Generalized-alpha keeps linear momentum exactly but angular momentum only to its order
+    (Simo & Tarnow 1992): before the first lock-up, without dampers, its drift shrinks as dt is
+    halved (relative to sqrt(2 E_kin J), J = sum of (boom + tip mass) L^2)."""
+    drift = []
+    for dt in (4e-3, 2e-3, 1e-3):
+        sc = unequal_on_free_hub()
+        sc = S.Scenario(hub=sc.hub, booms=sc.booms, end=S.End(0.8))
+        model = A.assemble(sc)
+        rec = record_momenta(monkeypatch, model)
+        run.run_stages(model, dt=dt)
+        P = np.array(rec)
+        J = sum((b.mass + b.tip_mass) * b.length**2 for b in sc.booms)
+        drift.append(np.max(np.abs(P[:, 2])) / np.sqrt(2 * P[:, 3].max() * J))
+        monkeypatch.undo()
+    assert drift[0] > 1.8 * drift[1] > 1.8 ** 2 * drift[2]
+    assert drift[2] < 1e-4
