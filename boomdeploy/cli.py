@@ -121,6 +121,12 @@ def _parser() -> argparse.ArgumentParser:
     _add_quiet(sw)
     _add_allow_expensive(sw)
 
+    sim = sub.add_parser("simulate", help="run a scenario file (TOML: hub, booms, end) on the Exudyn model")
+    sim.add_argument("file", help="scenario file (.toml), e.g. examples/tri_boom.toml")
+    sim.add_argument("--json", action="store_true", help="print one JSON object")
+    sim.add_argument("--out", help="also write the histories (CSV) and the summary (JSON) into this folder")
+    sim.add_argument("--nondimensional", action="store_true", help="outputs over the scenario's [scales]")
+
     rep = sub.add_parser("reproduce", help="regenerate the memo's figures 3-9, check its claims, and more")
     rep.add_argument("--out", default="out", help="output folder (default out/); its cache/ makes reruns cheap")
     rep.add_argument("--quick", action="store_true", help="coarse grids and meshes (minutes -> seconds)")
@@ -158,6 +164,53 @@ def _run(args) -> int:
     else:
         print(format_table(summary))
     return EXIT[summary["status"]]
+
+
+def _simulate(args) -> int:
+    from .scenario import read
+
+    sc = read(args.file)
+    if args.out:
+        from .compare.files import check_folder
+
+        check_folder("--out", args.out)
+    from .models.outputs import simulate_scenario   # Exudyn only once the command runs
+
+    result = simulate_scenario(sc)
+    summary = result.summary(args.nondimensional)
+    if args.out:
+        _write_scenario_result(result, summary, args)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(f"{sc.name or args.file}: {summary['status']} ({summary['reason']})")
+        for x in summary["lockups"]:
+            print(f"  boom {x['boom']} locked at t = {x['t']:.10g}, theta' = {x['theta_dot']:.6g}, w = {x['w']:.6g}")
+        print(f"  {'output':<18}{'min':>14}{'t_min':>11}{'max':>14}{'t_max':>11}{'final':>14}")
+        for name, o in summary["outputs"].items():
+            if o is not None:
+                print(f"  {name:<18}{o['min']:>14.6g}{o['t_min']:>11.5g}{o['max']:>14.6g}{o['t_max']:>11.5g}"
+                      f"{o['final']:>14.6g}")
+    return EXIT[summary["status"]]
+
+
+def _write_scenario_result(result, summary, args) -> None:
+    """FILE.csv (histories, a provenance line first) and FILE.json (summary and provenance) in --out."""
+    import csv
+    import io
+
+    from . import provenance
+    from .compare.files import atomic_write
+
+    base = os.path.join(args.out, os.path.splitext(os.path.basename(args.file))[0])
+    cols = result.columns(args.nondimensional)
+    text = io.StringIO()
+    text.write(f"# boomdeploy simulate {os.path.basename(args.file)}: {json.dumps(provenance.stamp())}\n")
+    w = csv.writer(text)
+    w.writerow(cols)
+    w.writerows(zip(*(c.tolist() for c in cols.values())))
+    atomic_write(base + ".csv", text.getvalue())
+    atomic_write(base + ".json", json.dumps({**summary, "provenance": provenance.stamp()}, indent=2))
 
 
 def _check_post_lock(periods):
@@ -338,7 +391,8 @@ def main(argv=None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _one_line_warning
-            return {"run": _run, "compare": _compare, "sweep": _sweep, "reproduce": _reproduce}[args.command](args)
+            return {"run": _run, "compare": _compare, "sweep": _sweep, "reproduce": _reproduce,
+                    "simulate": _simulate}[args.command](args)
     except ParameterError as exc:
         name = str(exc).split()[0]
         where = f"argument {FLAGS[name]}: " if name in FLAGS else ""

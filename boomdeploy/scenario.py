@@ -359,14 +359,37 @@ class Scales:
 
 
 @dataclass(frozen=True)
+class Solver:
+    """The time integration: fixed step ``dt`` (None: end.time / 2000) and generalized-alpha's
+    ``spectral_radius`` rho_inf (0.8: the tuned default of the memo's runs, docs/models.md)."""
+
+    dt: float | None = None
+    spectral_radius: float = 0.8
+
+    def check(self, where="solver"):
+        if self.dt is not None:
+            object.__setattr__(self, "dt", positive(f"{where}.dt", self.dt))
+        rho = real(f"{where}.spectral_radius", self.spectral_radius)
+        if not 0 <= rho <= 1:
+            raise ParameterError(f"{where}.spectral_radius must be in [0, 1], got {rho}")
+        object.__setattr__(self, "spectral_radius", rho)
+
+
+@dataclass(frozen=True)
 class Scenario:
-    """A hub, its booms (a tuple, one or more) and when to stop; validated on construction."""
+    """A hub, its booms (a tuple, one or more), when to stop and how to integrate; validated on
+    construction."""
 
     hub: Hub
     booms: tuple
     end: End
     scales: Scales = field(default_factory=Scales)
+    solver: Solver = field(default_factory=Solver)
     name: str = ""
+
+    @property
+    def dt(self) -> float:
+        return self.solver.dt if self.solver.dt is not None else self.end.time / 2000
 
     def __post_init__(self):
         if type(self.hub) not in HUBS.values():
@@ -386,6 +409,11 @@ class Scenario:
         if not isinstance(self.scales, Scales):
             raise ParameterError(f"scales must be a Scales, got {self.scales!r}")
         self.scales.check()
+        if not isinstance(self.solver, Solver):
+            raise ParameterError(f"solver must be a Solver, got {self.solver!r}")
+        self.solver.check()
+        if self.dt >= self.end.time:
+            raise ParameterError(f"solver.dt must be < end.time = {self.end.time:g}, got {self.dt:g}")
 
 
 # --- TOML -------------------------------------------------------------------------------------
@@ -409,10 +437,11 @@ def _table(cls, d, where, kinds=None):
 
 
 def from_dict(d: dict) -> Scenario:
-    """A Scenario from the dictionary of a TOML file (``[hub]``, ``[[boom]]``, ``[end]``, ``[scales]``)."""
-    unknown = set(d) - {"name", "hub", "boom", "end", "scales"}
+    """A Scenario from the dictionary of a TOML file (``[hub]``, ``[[boom]]``, ``[end]``, ``[scales]``,
+    ``[solver]``)."""
+    unknown = set(d) - {"name", "hub", "boom", "end", "scales", "solver"}
     if unknown:
-        raise ParameterError(f"unknown top-level key(s) {sorted(unknown)} (known: name, hub, boom, end, scales)")
+        raise ParameterError(f"unknown top-level key(s) {sorted(unknown)} (known: name, hub, boom, end, scales, solver)")
     for key in ("hub", "boom", "end"):
         if key not in d:
             raise ParameterError(f"the scenario needs [{key}]" if key != "boom" else "the scenario needs [[boom]] tables")
@@ -425,7 +454,8 @@ def from_dict(d: dict) -> Scenario:
             b["latch"] = _table(None, b["latch"], f"boom[{i}].latch", LATCHES)
         booms.append(_table(Boom, b, f"boom[{i}]"))
     return Scenario(hub=_table(None, d["hub"], "hub", HUBS), booms=tuple(booms), end=_table(End, d["end"], "end"),
-                    scales=_table(Scales, d.get("scales", {}), "scales"), name=d.get("name", ""))
+                    scales=_table(Scales, d.get("scales", {}), "scales"),
+                    solver=_table(Solver, d.get("solver", {}), "solver"), name=d.get("name", ""))
 
 
 def loads(text: str) -> Scenario:
@@ -448,7 +478,7 @@ def to_dict(s: Scenario) -> dict:
     """The TOML dictionary of a scenario (expressions as their strings; a Python function has no
     TOML form: ParameterError)."""
     def table(obj, where):
-        out = {"kind": obj.kind} if hasattr(type(obj), "kind") and not isinstance(obj, (Boom, End, Scales)) else {}
+        out = {"kind": obj.kind} if hasattr(type(obj), "kind") else {}
         for f in fields(obj):
             value = getattr(obj, f.name)
             if isinstance(value, Expression):
@@ -465,7 +495,8 @@ def to_dict(s: Scenario) -> dict:
         return out
 
     return {"name": s.name, "hub": table(s.hub, "hub"), "end": table(s.end, "end"),
-            "scales": table(s.scales, "scales"), "boom": [table(b, f"boom[{i}]") for i, b in enumerate(s.booms)]}
+            "scales": table(s.scales, "scales"), "solver": table(s.solver, "solver"),
+            "boom": [table(b, f"boom[{i}]") for i, b in enumerate(s.booms)]}
 
 
 def _value(v) -> str:
@@ -498,7 +529,7 @@ def dumps(s: Scenario) -> str:
         lines.append("")
         return subtables
 
-    for key in ("hub", "end", "scales"):
+    for key in ("hub", "end", "scales", "solver"):
         emit(f"[{key}]", d[key])
     for b in d["boom"]:
         for k, v in emit("[[boom]]", b):

@@ -422,13 +422,18 @@ def start_state(model: A.Model):
     return q, v
 
 
-def run_stages(model: A.Model, *, dt: float, spectral_radius: float = 0.8, end: S.End | None = None,
-               deadline: float = math.inf) -> Run:
+def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: float | None = None,
+               end: S.End | None = None, deadline: float = math.inf, states: list | None = None) -> Run:
     """Run a scenario from its start state through every stage: deployment until a boom reaches
     its lock angle relative to the hub (located to full precision), its latch, the next stage ...,
-    until ``end`` (default: the scenario's).  RunFailure where it breaks down (``partial``: the Run
-    so far, for a failure after the first lock-up)."""
-    end = model.scenario.end if end is None else end
+    until ``end``.  dt, spectral_radius, end: None takes the scenario's.  states: a list that
+    receives (stage, t, q, v) of every step (and of each stage's start and located end; the
+    velocities before a latch's jump end a stage, those after it start the next).  RunFailure where
+    it breaks down (``partial``: the Run so far)."""
+    sc = model.scenario
+    end = sc.end if end is None else end
+    dt = sc.dt if dt is None else dt
+    spectral_radius = sc.solver.spectral_radius if spectral_radius is None else spectral_radius
     model.set_deployed(locked=False)
     q, v = start_state(model)
     model.set_initial(q, v)
@@ -443,12 +448,16 @@ def run_stages(model: A.Model, *, dt: float, spectral_radius: float = 0.8, end: 
     while True:
         waiting = [b for b in model.booms if b.index not in locked]
         state = {"blown": False}
+        if states is not None:
+            states.append((len(stages), t, np.array(q), np.array(model.coordinates()[1])))
 
         def go_on(qn):
             if not all(abs(qn[i]) < _BLOW_UP * model.booms[j].boom.length for j, ij in enumerate(tips) for i in ij):
                 state["blown"] = True
                 return False
             vn = sd.GetODE2Coordinates_t()
+            if states is not None:
+                states.append((len(stages), sd.GetTime(), np.array(qn), np.array(vn)))
             return not waiting or _gap(model, waiting, qn, vn) < 0
 
         watch = StepWatch(model, dt, t_stop, deadline, go_on)
@@ -483,6 +492,8 @@ def run_stages(model: A.Model, *, dt: float, spectral_radius: float = 0.8, end: 
         except RunFailure as err:
             raise _partial(err, stages, lockups, info, data, t, frozenset(locked)) from None
         t_lock = t_n + h_star
+        if states is not None:
+            states[-1] = (len(stages), t_lock, q, v)
         now = [b for b in waiting if model.root_angle(b, q, v)[0] >= b.boom.lock_angle - SIMULTANEOUS]
         data = _append(model, data, t_lock, q, v)
         stages.append(Stage(t, t_lock, frozenset(locked), data))
@@ -502,7 +513,7 @@ def run_stages(model: A.Model, *, dt: float, spectral_radius: float = 0.8, end: 
         info["latch_energy_lost"] += e_lost
         locked |= {b.index for b in now}
         model.set_initial(q, v_plus)
-        t, from_rest = t_lock, False
+        t, from_rest, v = t_lock, False, v_plus
         if end.event == "first-locked" or (end.event == "all-locked" and len(locked) == len(model.booms)):
             ended, t_stop = "event", t_lock + end.after
             if end.after == 0:
