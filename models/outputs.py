@@ -213,9 +213,13 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
     elif run.ended == "no-lockup":
         status, reason = Status.NO_LOCKUP, f"the end event {sc.end.event!r} did not come by t = {sc.end.time:g}"
     else:
-        status = Status.LOCKED if run.lockups else Status.NO_LOCKUP
-        reason = (f"{len(run.lockups)} lock-up(s), first at t = {run.lockups[0].time:.12g}" if run.lockups
-                  else f"no boom reached its lock angle by t = {sc.end.time:g}")
+        clamped = sum(b.clamped for b in sc.booms)
+        all_locked = clamped + len(run.lockups) == len(sc.booms)
+        status = Status.LOCKED if all_locked else Status.NO_LOCKUP
+        reason = (f"{len(run.lockups)} lock-up(s)" + (f", first at t = {run.lockups[0].time:.12g}" if run.lockups else "")
+                  + (f", {clamped} boom(s) clamped from the start" if clamped else "")
+                  + ("" if all_locked else f"; {len(sc.booms) - clamped - len(run.lockups)} boom(s) still deploying "
+                     f"at t = {sc.end.time:g}"))
     info = {**run.info, "wall_time_s": time.perf_counter() - start, "n_ode2": model.mbs.systemData.ODE2Size(),
             "dt": sc.dt}
     return ScenarioResult(scenario=sc, status=status, reason=reason, t=t, stage=stage, series=series,
