@@ -12,7 +12,10 @@ Histories (one value per step, every stage; names with the boom's index in brack
   the boom locks and for NoLatch);
 - ``hub_x``, ``hub_y``, ``hub_angle``;
 - ``kinetic_energy``, ``P_x``, ``P_y`` (linear momentum), ``H`` (angular momentum about the
-  origin): u^T M v with u the whole system's rigid motions (M is constant for these elements).
+  origin): u^T M v with u the whole system's rigid motions (M is constant for these elements);
+  ``strain_energy`` of the booms (bending EI kappa^2/2 and axial EA eps^2/2 over the cubic
+  Hermite centre line, Gauss quadrature) and ``spring_energy`` of the active drive springs and
+  spring latches (torque drives and laws have no potential: their work is the user's to add).
 
 Shapes: node positions of every boom at requested instants (the nearest step).
 Nondimensional values divide by the scenario's Scales (time, length, moment; energy as moment).
@@ -34,7 +37,7 @@ from . import run as R
 
 KINDS = {"theta": None, "theta_dot": "rate", "w": "length", "tip_x_hub": "length", "tip_y_hub": "length",
          "M_root": "moment", "M_latch": "moment", "hub_x": "length", "hub_y": "length", "hub_angle": None,
-         "kinetic_energy": "moment", "P_x": "linear_momentum", "P_y": "linear_momentum", "H": "angular_momentum"}
+         "kinetic_energy": "moment", "strain_energy": "moment", "spring_energy": "moment", "P_x": "linear_momentum", "P_y": "linear_momentum", "H": "angular_momentum"}
 """Every output's base name and the kind of scale that makes it nondimensional."""
 
 
@@ -131,7 +134,8 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
     M = np.asarray(model.mbs.ComputeLinearizedSystem(ss)[0])
     t = np.array([s[1] for s in states])
     stage = np.array([s[0] for s in states])
-    series = {n: np.empty(len(states)) for n in ("hub_x", "hub_y", "hub_angle", "kinetic_energy", "P_x", "P_y", "H")}
+    series = {n: np.empty(len(states)) for n in ("hub_x", "hub_y", "hub_angle", "kinetic_energy", "strain_energy",
+                                                   "spring_energy", "P_x", "P_y", "H")}
     for b in model.booms:
         for n in ("theta", "theta_dot", "w", "tip_x_hub", "tip_y_hub", "M_root", "M_latch"):
             series[f"{n}[{b.index}]"] = np.empty(len(states))
@@ -141,6 +145,9 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
         series["kinetic_energy"][k] = 0.5 * v @ M @ v
         series["P_x"][k], series["P_y"][k], series["H"][k] = (u @ M @ v for u in _rigid_modes(model, q))
         c, s_ = math.cos(hub[2]), math.sin(hub[2])
+        series["strain_energy"][k] = sum(strain_energy(model, b, q) for b in model.booms)
+        series["spring_energy"][k] = sum(spring_energy(b, model.root_angle(b, q, v)[0], b.index in locked_at
+                                                       and st >= locked_at[b.index]) for b in model.booms)
         for b in model.booms:
             i = b.index
             theta, theta_dot = model.root_angle(b, q, v)
@@ -152,6 +159,41 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
             series[f"M_root[{i}]"][k] = _root_moment(model, b, q)
             series[f"M_latch[{i}]"][k] = math.nan
     return t, stage, series
+
+
+_GAUSS = np.polynomial.legendre.leggauss(5)
+
+
+def strain_energy(model: A.Model, b: A.BoomItems, q) -> float:
+    """Elastic energy of boom b: sum over elements of the integral of EI kappa^2/2 + EA eps^2/2,
+    with the centre line r(xi) the cubic Hermite interpolation of the nodes' positions and slopes
+    (the ANCF cable's own), kappa = r' x r'' / |r'|^3, eps = |r'| - 1."""
+    X = np.array([np.asarray(ref) + q[model.node_indices(n)] for n, ref in zip(b.nodes, b.refs)])
+    h = b.boom.length / b.boom.n_el
+    xi, wts = (_GAUSS[0] + 1) / 2, _GAUSS[1] / 2
+    d1 = np.array([6 * xi**2 - 6 * xi, 1 - 4 * xi + 3 * xi**2, -6 * xi**2 + 6 * xi, -2 * xi + 3 * xi**2]) / h
+    d2 = np.array([12 * xi - 6, -4 + 6 * xi, -12 * xi + 6, -2 + 6 * xi]) / h**2
+    EA, EI = A.axial_stiffness(b.boom), b.boom.EI
+    U = 0.0
+    for e in range(b.boom.n_el):
+        P = np.array([X[e, :2], h * X[e, 2:], X[e + 1, :2], h * X[e + 1, 2:]])   # 4 x 2
+        r1, r2 = d1.T @ P, d2.T @ P
+        n1 = np.hypot(r1[:, 0], r1[:, 1])
+        kappa = (r1[:, 0] * r2[:, 1] - r1[:, 1] * r2[:, 0]) / n1**3
+        U += h * float(wts @ (0.5 * EI * kappa**2 + 0.5 * EA * (n1 - 1) ** 2))
+    return U
+
+
+def spring_energy(b: A.BoomItems, theta: float, locked: bool) -> float:
+    """Energy of boom b's active root spring: the drive spring before lock-up (or with NoLatch),
+    the spring latch after it."""
+    drive, latch = b.boom.drive, b.boom.latch
+    if locked and isinstance(latch, S.SpringLatch):
+        return 0.5 * latch.stiffness * (theta - b.boom.lock_angle) ** 2
+    if isinstance(drive, S.SpringDrive) and (not locked or isinstance(latch, S.NoLatch)):
+        neutral = b.boom.lock_angle if drive.neutral is None else drive.neutral
+        return 0.5 * drive.stiffness * (neutral - theta) ** 2
+    return 0.0
 
 
 def _root_moment(model: A.Model, b: A.BoomItems, q) -> float:
@@ -206,7 +248,11 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
         run = R.run_stages(model, deadline=start + wall_limit, states=states)
     except RunFailure as err:
         run, failure, reason = err.partial, err.failure, err.reason
-    t, stage, series = histories(model, states, {})
+    locked_at = {b.index: 0 for b in model.booms if b.boom.clamped}
+    for x in run.lockups:
+        locked_at[x.boom] = next(k for k, st in enumerate(run.stages) if x.boom in st.locked) \
+            if any(x.boom in st.locked for st in run.stages) else len(run.stages)
+    t, stage, series = histories(model, states, locked_at)
     _latch_moments(model, run, t, stage, series)
     if failure is not None:
         status = Status.FAILED

@@ -1,0 +1,96 @@
+"""The scenario cookbook (examples/*.toml) through the CLI (`boomdeploy simulate`) and the API:
+each file runs, and the physics each one shows holds."""
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from boomdeploy import scenario as S
+from boomdeploy.cli import main
+from boomdeploy.models.outputs import simulate_scenario
+
+EXAMPLES = Path(__file__).parents[1] / "examples"
+
+
+def simulate_json(capsys, name, *extra):
+    code = main(["simulate", str(EXAMPLES / name), "--json", *extra])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def test_tri_boom_is_symmetric(capsys):
+    code, d = simulate_json(capsys, "tri_boom.toml")
+    assert code == 0 and d["status"] == "locked"
+    times = [x["t"] for x in d["lockups"]]
+    assert sorted(x["boom"] for x in d["lockups"]) == [0, 1, 2]
+    assert max(times) - min(times) < 1e-9                       # 120-degree symmetry: together
+    for name in ("hub_x", "hub_y", "P_x", "P_y"):               # ... so the hub only turns
+        assert max(abs(d["outputs"][name]["min"]), abs(d["outputs"][name]["max"])) < 1e-12
+    assert d["outputs"]["hub_angle"]["max"] > 0.5               # against the booms' clockwise turn
+    for key in ("min", "t_min", "max", "t_max", "final"):
+        assert math.isfinite(d["outputs"]["w[0]"][key])
+
+
+def test_unequal_booms_lock_apart_and_the_hub_recoils(capsys, tmp_path):
+    code, d = simulate_json(capsys, "unequal_booms.toml", "--out", str(tmp_path))
+    assert code == 0
+    (short, t_short), (long_, t_long) = [(x["boom"], x["t"]) for x in d["lockups"]]
+    assert (short, long_) == (1, 0) and t_long - t_short > 0.3
+    assert abs(d["outputs"]["hub_angle"]["final"]) > 0.1
+    # the files: histories with their provenance line, the summary with its provenance
+    lines = (tmp_path / "unequal_booms.csv").read_text().splitlines()
+    assert lines[0].startswith("# boomdeploy simulate unequal_booms.toml") and '"source"' in lines[0]
+    header = lines[1].split(",")
+    assert header[:2] == ["t", "stage"] and "theta[1]" in header and "M_latch[0]" in header
+    saved = json.loads((tmp_path / "unequal_booms.json").read_text())
+    assert saved["lockups"] == d["lockups"] and saved["provenance"]["exudyn"]
+
+
+def test_constant_torque_drive_with_a_damped_latch_in_si():
+    sc = S.read(EXAMPLES / "constant_torque.toml")
+    r = simulate_scenario(sc, shapes_at=(0.0, 2.0, 10.0))
+    b = sc.booms[0]
+    (lock,) = r.lockups
+    # the hub guided along y: no y momentum ever (the guide takes x)
+    assert np.max(np.abs(r.series["P_y"])) < 1e-9 * np.max(np.abs(r.series["P_x"]))
+    # after it the damped latch takes the energy out
+    post = r.stage == 1
+    assert r.series["kinetic_energy"][post][-1] < 0.2 * r.series["kinetic_energy"][post][0]
+    # shapes: SI node positions, the root on the hub, the tip a boom length away
+    first, last = r.shapes[0], r.shapes[-1]
+    assert first.t == 0.0 and last.t == pytest.approx(r.t[-1])
+    assert np.hypot(first.x[-1] - first.x[0], first.y[-1] - first.y[0]) == pytest.approx(b.length, rel=1e-9)
+    assert np.hypot(last.x[-1] - last.x[0], last.y[-1] - last.y[0]) < b.length
+    nd = r.columns(nondimensional=True)
+    np.testing.assert_allclose(nd["w[0]"], r.series["w[0]"] / 2.0)
+    np.testing.assert_allclose(nd["M_root[0]"], r.series["M_root[0]"] / 25.0)
+
+
+def test_constant_torque_energy_is_the_drive_work():
+    """Before lock-up (spring latch off, no damper) kinetic + strain energy = T theta, the work of
+    the torque on the rotation relative to the hub (the guide's reaction does no work).  Without
+    algorithmic dissipation (rho_inf = 1) the balance holds to 1e-5 after the first step, whose
+    own error (the start accelerations, zero in the flexible modes) is first order in dt."""
+    sc = S.read(EXAMPLES / "constant_torque.toml")
+    first = []
+    for dt in (2e-3, 1e-3):
+        r = simulate_scenario(S.Scenario(hub=sc.hub, booms=sc.booms, end=S.End(3.0, event="all-locked"),
+                                         solver=S.Solver(dt=dt, spectral_radius=1.0)))
+        pre = r.stage == 0
+        work = sc.booms[0].drive.torque * r.series["theta[0]"][pre]
+        gap = r.series["kinetic_energy"][pre] + r.series["strain_energy"][pre] - work
+        assert np.max(np.abs(gap[2:] - gap[2])) < 1e-5 * work[-1]
+        assert r.series["strain_energy"][pre][-1] > 1e-3 * work[-1]          # the boom is bent
+        first.append(abs(gap[2]))
+    assert first[1] < 0.7 * first[0]
+
+
+def test_simulate_errors_are_one_line(capsys, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text((EXAMPLES / "unequal_booms.toml").read_text().replace("tip_mass = 0.3", "tip_mass = -0.3"))
+    assert main(["simulate", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "boom[1].tip_mass" in err
+    assert main(["simulate", str(tmp_path / "none.toml")]) == 2
+    assert "cannot read" in capsys.readouterr().err
