@@ -265,3 +265,25 @@ def test_free_hub_angular_momentum_converges_with_the_step(monkeypatch):
         monkeypatch.undo()
     assert drift[0] > 1.8 * drift[1] > 1.8 ** 2 * drift[2]
     assert drift[2] < 1e-4
+
+
+def test_free_hub_without_dampers_energy_drift_converges():
+    """Unequal booms on a free hub, spring and torque drives, no dampers, no algorithmic
+    dissipation (rho_inf = 1): kinetic + strain + spring energy - the torque drive's work, after
+    the first step (whose own error is the start accelerations'), drifts by O(dt) until the first
+    lock-up: measured 3.8e-2, 1.8e-2, 8.9e-3 at dt = 2e-3, 1e-3, 5e-4 (of a kinetic energy ~4).
+    On a guided hub the same balance holds to 1e-5 (test_cookbook.py); the first-order drift
+    comes with the hub's rotation (one boom on a free hub: 2.6e-3 relative at dt = 1e-3)."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    sc = unequal_on_free_hub()
+    drift = []
+    for dt in (2e-3, 1e-3):
+        r = simulate_scenario(S.Scenario(hub=sc.hub, booms=sc.booms, end=S.End(0.8),
+                                         solver=S.Solver(dt=dt, spectral_radius=1.0)))
+        assert not r.lockups
+        s = r.series
+        work = sc.booms[2].drive.torque * s["theta[2]"]
+        E = s["kinetic_energy"] + s["strain_energy"] + s["spring_energy"] - work
+        drift.append(np.max(np.abs(E[2:] - E[2])) / np.max(s["kinetic_energy"]))
+    assert drift[1] < 0.6 * drift[0] and drift[1] < 1e-2
