@@ -113,19 +113,57 @@ class ScenarioResult:
                 "outputs": out, "info": {k_: v for k_, v in self.info.items() if not isinstance(v, list)}}
 
 
-def _rigid_modes(model: A.Model, q) -> tuple:
-    """ux, uy, ur (rotation about the origin) of the whole system at configuration q."""
-    n = len(q)
-    ux, uy, ur = np.zeros(n), np.zeros(n), np.zeros(n)
-    if model.hub_node is not None:
-        i = model.node_indices(model.hub_node)
-        ux[i[0]], uy[i[1]], ur[i] = 1.0, 1.0, [-q[i[1]], q[i[0]], 1.0]
-    for b in model.booms:
-        for node, ref in zip(b.nodes, b.refs):
-            j = model.node_indices(node)
-            x = np.asarray(ref) + q[j]
-            ux[j[0]], uy[j[1]], ur[j] = 1.0, 1.0, [-x[1], x[0], -x[3], x[2]]
-    return ux, uy, ur
+def _boom_nodes(model: A.Model, b: A.BoomItems, Q) -> np.ndarray:
+    """Absolute node coordinates (x, y, slope_x, slope_y) of boom b: samples x nodes x 4."""
+    idx = np.array([model.node_indices(n) for n in b.nodes])
+    return np.asarray(b.refs)[None] + Q[:, idx]
+
+
+_GAUSS = np.polynomial.legendre.leggauss(5)
+
+
+def _hermite(xi, h):
+    """d/dx and d2/dx2 of the cubic Hermite shape functions (r0, h r0', r1, h r1') at xi in [0, 1]."""
+    d1 = np.array([6 * xi**2 - 6 * xi, 1 - 4 * xi + 3 * xi**2, -6 * xi**2 + 6 * xi, -2 * xi + 3 * xi**2]) / h
+    d2 = np.array([12 * xi - 6, -4 + 6 * xi, -12 * xi + 6, -2 + 6 * xi]) / h**2
+    return d1, d2
+
+
+def _curvature(X, e, xi, h):
+    """kappa = r' x r'' / |r'|^3 and |r'| of element e at points xi (samples x points)."""
+    P = np.stack([X[:, e, :2], h * X[:, e, 2:], X[:, e + 1, :2], h * X[:, e + 1, 2:]], axis=1)   # N x 4 x 2
+    d1, d2 = _hermite(np.atleast_1d(xi), h)
+    r1, r2 = np.einsum("sp,nsc->npc", d1, P), np.einsum("sp,nsc->npc", d2, P)
+    n1 = np.hypot(r1[..., 0], r1[..., 1])
+    return (r1[..., 0] * r2[..., 1] - r1[..., 1] * r2[..., 0]) / n1**3, n1
+
+
+def strain_energy(b: A.BoomItems, X) -> np.ndarray:
+    """Elastic energy of boom b per sample: over its elements the integral of EI kappa^2/2 +
+    EA eps^2/2, the centre line the cubic Hermite interpolation of the nodes' positions and slopes
+    (the ANCF cable's own), kappa = r' x r'' / |r'|^3, eps = |r'| - 1 (5-point Gauss)."""
+    h = b.boom.length / b.boom.n_el
+    xi, wts = (_GAUSS[0] + 1) / 2, _GAUSS[1] / 2
+    EA, EI = A.axial_stiffness(b.boom), b.boom.EI
+    U = np.zeros(len(X))
+    for e in range(b.boom.n_el):
+        kappa, n1 = _curvature(X, e, xi, h)
+        U += h * ((0.5 * EI * kappa**2 + 0.5 * EA * (n1 - 1) ** 2) @ wts)
+    return U
+
+
+def spring_energy(b: A.BoomItems, theta, locked) -> np.ndarray:
+    """Energy of boom b's active root spring per sample (``locked``: bool per sample): the drive
+    spring before lock-up (or with NoLatch), the spring latch after it."""
+    drive, latch = b.boom.drive, b.boom.latch
+    out = np.zeros(len(theta))
+    if isinstance(latch, S.SpringLatch):
+        out = np.where(locked, 0.5 * latch.stiffness * (theta - b.boom.lock_angle) ** 2, out)
+    if isinstance(drive, S.SpringDrive):
+        neutral = b.boom.lock_angle if drive.neutral is None else drive.neutral
+        on = ~locked | isinstance(latch, S.NoLatch)
+        out = np.where(on, 0.5 * drive.stiffness * (neutral - theta) ** 2, out)
+    return out
 
 
 def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
@@ -134,75 +172,70 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
     M = np.asarray(model.mbs.ComputeLinearizedSystem(ss)[0])
     t = np.array([s[1] for s in states])
     stage = np.array([s[0] for s in states])
-    series = {n: np.empty(len(states)) for n in ("hub_x", "hub_y", "hub_angle", "kinetic_energy", "strain_energy",
-                                                   "spring_energy", "P_x", "P_y", "H")}
+    Q, V = np.array([s[2] for s in states]), np.array([s[3] for s in states])
+    N = len(t)
+    MV = V @ M
+    if model.hub_node is None:
+        hub, hub_t = np.zeros((N, 3)), np.zeros((N, 3))
+    else:
+        i = model.node_indices(model.hub_node)
+        hub, hub_t = Q[:, i], V[:, i]
+    series = {"hub_x": hub[:, 0], "hub_y": hub[:, 1], "hub_angle": hub[:, 2],
+              "kinetic_energy": 0.5 * np.einsum("ij,ij->i", MV, V)}
+    ux, uy, ur = np.zeros_like(Q), np.zeros_like(Q), np.zeros_like(Q)   # rigid motions at each sample
+    if model.hub_node is not None:
+        i = model.node_indices(model.hub_node)
+        ux[:, i[0]], uy[:, i[1]] = 1.0, 1.0
+        ur[:, i] = np.stack([-hub[:, 1], hub[:, 0], np.ones(N)], axis=1)
+    strain, spring = np.zeros(N), np.zeros(N)
+    c, s_ = np.cos(hub[:, 2]), np.sin(hub[:, 2])
     for b in model.booms:
-        for n in ("theta", "theta_dot", "w", "tip_x_hub", "tip_y_hub", "M_root", "M_latch"):
-            series[f"{n}[{b.index}]"] = np.empty(len(states))
-    for k, (st, _, q, v) in enumerate(states):
-        hub, _ = model.hub_pose(q, v)
-        series["hub_x"][k], series["hub_y"][k], series["hub_angle"][k] = hub
-        series["kinetic_energy"][k] = 0.5 * v @ M @ v
-        series["P_x"][k], series["P_y"][k], series["H"][k] = (u @ M @ v for u in _rigid_modes(model, q))
-        c, s_ = math.cos(hub[2]), math.sin(hub[2])
-        series["strain_energy"][k] = sum(strain_energy(model, b, q) for b in model.booms)
-        series["spring_energy"][k] = sum(spring_energy(b, model.root_angle(b, q, v)[0], b.index in locked_at
-                                                       and st >= locked_at[b.index]) for b in model.booms)
-        for b in model.booms:
-            i = b.index
-            theta, theta_dot = model.root_angle(b, q, v)
-            series[f"theta[{i}]"][k], series[f"theta_dot[{i}]"][k] = theta, theta_dot
-            series[f"w[{i}]"][k] = model.tip_deflection(b, q, theta)
-            it = model.node_indices(b.nodes[-1])
-            dx, dy = b.refs[-1][0] + q[it[0]] - hub[0], b.refs[-1][1] + q[it[1]] - hub[1]
-            series[f"tip_x_hub[{i}]"][k], series[f"tip_y_hub[{i}]"][k] = c * dx + s_ * dy, -s_ * dx + c * dy
-            series[f"M_root[{i}]"][k] = _root_moment(model, b, q)
-            series[f"M_latch[{i}]"][k] = math.nan
+        k = b.index
+        X = _boom_nodes(model, b, Q)
+        idx = np.array([model.node_indices(n) for n in b.nodes])
+        ux[:, idx[:, 0]], uy[:, idx[:, 1]] = 1.0, 1.0
+        ur[:, idx[:, 0]], ur[:, idx[:, 1]], ur[:, idx[:, 2]], ur[:, idx[:, 3]] = \
+            -X[..., 1], X[..., 0], -X[..., 3], X[..., 2]
+        # root angle relative to the hub (assembly.root_angle, per sample)
+        sx, sy = X[:, 0, 2], X[:, 0, 3]
+        vx, vy = V[:, idx[0, 2]], V[:, idx[0, 3]]
+        dx_, dy_ = b.direction
+        d = (c * dx_ - s_ * dy_, s_ * dx_ + c * dy_)
+        theta = b.sense * np.arctan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy)
+        series[f"theta[{k}]"] = theta
+        series[f"theta_dot[{k}]"] = b.sense * ((sx * vy - sy * vx) / (sx**2 + sy**2) - hub_t[:, 2])
+        # tip deflection in the root frame (assembly.tip_deflection)
+        rx, ry = X[:, -1, 0] - X[:, 0, 0], X[:, -1, 1] - X[:, 0, 1]
+        ca, sa = np.cos(theta), b.sense * np.sin(theta)
+        e1 = (ca * d[0] - sa * d[1], ca * d[1] + sa * d[0])
+        series[f"w[{k}]"] = -b.sense * (-e1[1] * rx + e1[0] * ry)
+        tx, ty = X[:, -1, 0] - hub[:, 0], X[:, -1, 1] - hub[:, 1]
+        series[f"tip_x_hub[{k}]"], series[f"tip_y_hub[{k}]"] = c * tx + s_ * ty, -s_ * tx + c * ty
+        series[f"M_root[{k}]"] = _root_moments(model, b, Q)
+        series[f"M_latch[{k}]"] = np.full(N, math.nan)
+        strain += strain_energy(b, X)
+        locked = stage >= locked_at.get(k, np.inf)
+        spring += spring_energy(b, theta, locked)
+    series["strain_energy"], series["spring_energy"] = strain, spring
+    series["P_x"], series["P_y"] = np.einsum("ij,ij->i", ux, MV), np.einsum("ij,ij->i", uy, MV)
+    series["H"] = np.einsum("ij,ij->i", ur, MV)
     return t, stage, series
 
 
-_GAUSS = np.polynomial.legendre.leggauss(5)
-
-
-def strain_energy(model: A.Model, b: A.BoomItems, q) -> float:
-    """Elastic energy of boom b: sum over elements of the integral of EI kappa^2/2 + EA eps^2/2,
-    with the centre line r(xi) the cubic Hermite interpolation of the nodes' positions and slopes
-    (the ANCF cable's own), kappa = r' x r'' / |r'|^3, eps = |r'| - 1."""
-    X = np.array([np.asarray(ref) + q[model.node_indices(n)] for n, ref in zip(b.nodes, b.refs)])
-    h = b.boom.length / b.boom.n_el
-    xi, wts = (_GAUSS[0] + 1) / 2, _GAUSS[1] / 2
-    d1 = np.array([6 * xi**2 - 6 * xi, 1 - 4 * xi + 3 * xi**2, -6 * xi**2 + 6 * xi, -2 * xi + 3 * xi**2]) / h
-    d2 = np.array([12 * xi - 6, -4 + 6 * xi, -12 * xi + 6, -2 + 6 * xi]) / h**2
-    EA, EI = A.axial_stiffness(b.boom), b.boom.EI
-    U = 0.0
-    for e in range(b.boom.n_el):
-        P = np.array([X[e, :2], h * X[e, 2:], X[e + 1, :2], h * X[e + 1, 2:]])   # 4 x 2
-        r1, r2 = d1.T @ P, d2.T @ P
-        n1 = np.hypot(r1[:, 0], r1[:, 1])
-        kappa = (r1[:, 0] * r2[:, 1] - r1[:, 1] * r2[:, 0]) / n1**3
-        U += h * float(wts @ (0.5 * EI * kappa**2 + 0.5 * EA * (n1 - 1) ** 2))
-    return U
-
-
-def spring_energy(b: A.BoomItems, theta: float, locked: bool) -> float:
-    """Energy of boom b's active root spring: the drive spring before lock-up (or with NoLatch),
-    the spring latch after it."""
-    drive, latch = b.boom.drive, b.boom.latch
-    if locked and isinstance(latch, S.SpringLatch):
-        return 0.5 * latch.stiffness * (theta - b.boom.lock_angle) ** 2
-    if isinstance(drive, S.SpringDrive) and (not locked or isinstance(latch, S.NoLatch)):
-        neutral = b.boom.lock_angle if drive.neutral is None else drive.neutral
-        return 0.5 * drive.stiffness * (neutral - theta) ** 2
-    return 0.0
-
-
-def _root_moment(model: A.Model, b: A.BoomItems, q) -> float:
-    """EI kappa at the root of boom b's first element, in the theta sense."""
+def _root_moments(model: A.Model, b: A.BoomItems, Q) -> np.ndarray:
+    """EI kappa at the root of boom b's first element per sample, in the theta sense: Exudyn's
+    own CurvatureLocal (as the memo path's M_R), which differs from r' x r'' / |r'|^3 of the
+    Hermite centre line at the root by ~1 % at n_el = 4 (not yet explained)."""
     import exudyn as exu
-    model.mbs.systemData.SetODE2Coordinates(list(q), configuration=exu.ConfigurationType.Visualization)
-    kappa = model.mbs.GetObjectOutputBody(b.elements[0], exu.OutputVariableType.CurvatureLocal, [0.0, 0.0, 0.0],
-                                          configuration=exu.ConfigurationType.Visualization)
-    return -b.sense * b.boom.EI * float(kappa[0] if np.ndim(kappa) else kappa)
+
+    sd, vis = model.mbs.systemData, exu.ConfigurationType.Visualization
+    out = np.empty(len(Q))
+    for k, q in enumerate(Q):
+        sd.SetODE2Coordinates(q.tolist(), configuration=vis)
+        kappa = model.mbs.GetObjectOutputBody(b.elements[0], exu.OutputVariableType.CurvatureLocal, [0.0, 0.0, 0.0],
+                                              configuration=vis)
+        out[k] = -b.sense * b.boom.EI * float(np.ravel(kappa)[0])
+    return out
 
 
 def _latch_moments(model: A.Model, run: R.Run, t: np.ndarray, stage: np.ndarray, series: dict) -> None:
