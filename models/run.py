@@ -253,6 +253,27 @@ def _gap(model: A.Model, booms, q, v) -> float:
     return max(model.root_angle(b, q, v)[0] - b.boom.lock_angle for b in booms)
 
 
+def _crossing_test(model: A.Model, booms):
+    """A cheap once-per-step test on the coordinates q alone: has any of ``booms`` reached its
+    lock angle relative to the hub (``_gap`` >= 0, the same angle as assembly.root_angle)?"""
+    if not booms:
+        return lambda q: False
+    hub = None if model.hub_node is None else int(model.node_indices(model.hub_node)[2])
+    rows = [(int(model.node_indices(b.nodes[0])[2]), int(model.node_indices(b.nodes[0])[3]), b.refs[0][2],
+             b.refs[0][3], b) for b in booms]
+
+    def crossed(q):
+        phi = 0.0 if hub is None else q[hub]
+        for ix, iy, rx, ry, b in rows:
+            sx, sy = rx + q[ix], ry + q[iy]
+            d = A.turned(b.direction, phi)
+            if b.sense * math.atan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy) - b.boom.lock_angle >= 0:
+                return True
+        return False
+
+    return crossed
+
+
 def _step(model: A.Model, booms, q, v, tau0, h, spectral_radius):
     """One restarted step of size h from state (q, v) at tau0: (gap, q1, v1)."""
     model.set_initial(q, v)
@@ -443,7 +464,8 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
     info = {"reduced_steps": 0, "latch_energy_lost": 0.0, "kinetic_energy_lock": []}
     t, t_stop, from_rest, ended = 0.0, end.time, True, None
     sd = model.mbs.systemData
-    tips = [[int(i) for i in model.node_indices(b.nodes[-1])[:2]] for b in model.booms]
+    tips = np.array([model.node_indices(b.nodes[-1])[:2] for b in model.booms]).ravel()
+    limits = np.repeat([_BLOW_UP * b.boom.length for b in model.booms], 2)
 
     while True:
         waiting = [b for b in model.booms if b.index not in locked]
@@ -451,14 +473,16 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
         if states is not None:
             states.append((len(stages), t, np.array(q), np.array(model.coordinates()[1])))
 
+        crossed = _crossing_test(model, waiting)
+
         def go_on(qn):
-            if not all(abs(qn[i]) < _BLOW_UP * model.booms[j].boom.length for j, ij in enumerate(tips) for i in ij):
+            qn = np.asarray(qn)
+            if not np.all(np.abs(qn[tips]) < limits):
                 state["blown"] = True
                 return False
-            vn = sd.GetODE2Coordinates_t()
             if states is not None:
-                states.append((len(stages), sd.GetTime(), np.array(qn), np.array(vn)))
-            return not waiting or _gap(model, waiting, qn, vn) < 0
+                states.append((len(stages), sd.GetTime(), qn.copy(), np.array(sd.GetODE2Coordinates_t())))
+            return not crossed(qn)
 
         watch = StepWatch(model, dt, t_stop, deadline, go_on)
         try:
