@@ -287,3 +287,35 @@ def test_free_hub_without_dampers_energy_drift_converges():
         E = s["kinetic_energy"] + s["strain_energy"] + s["spring_energy"] - work
         drift.append(np.max(np.abs(E[2:] - E[2])) / np.max(s["kinetic_energy"]))
     assert drift[1] < 0.6 * drift[0] and drift[1] < 1e-2
+
+
+def test_prescribed_hub_at_constant_velocity_carries_the_boom_undeformed():
+    """Galilean invariance: a clamped boom on a hub moving at constant velocity along a turned
+    line starts with the hub's velocity (start_state) and stays straight."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    sc = S.Scenario(hub=S.PrescribedHub(x="0.3*t", y="-0.4*t + 0.1", angle="0.5"),
+                    booms=(boom(lock_angle=0.0, drive=S.NoDrive(), direction=(1.0, 0.0), root=(0.1, 0.0)),),
+                    end=S.End(1.0), solver=S.Solver(dt=5e-3))
+    r = simulate_scenario(sc)
+    assert r.status.value == "locked" and not r.lockups               # clamped from the start
+    np.testing.assert_allclose(r.series["hub_x"], 0.3 * r.t, atol=1e-12)
+    np.testing.assert_allclose(r.series["hub_y"], -0.4 * r.t + 0.1, atol=1e-12)
+    assert np.max(np.abs(r.series["w[0]"])) < 1e-9
+    np.testing.assert_allclose(r.series["tip_x_hub[0]"], 1.1, atol=1e-9)   # root at 0.1, length 1
+    np.testing.assert_allclose(r.series["P_x"], r.series["P_x"][0], rtol=1e-9)
+
+
+def test_no_latch_records_the_event_and_the_first_locked_end():
+    """NoLatch: the boom passes its lock angle (recorded) and its spring pulls it back; the run
+    ends 0.2 after the first lock-up."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    sc = S.Scenario(hub=S.FixedHub(), booms=(boom(latch=S.NoLatch()), boom(direction=(0.0, -1.0), drive=S.SpringDrive(0.5))),
+                    end=S.End(5.0, event="first-locked", after=0.2), solver=S.Solver(dt=2e-3))
+    r = simulate_scenario(sc)
+    (x,) = r.lockups
+    assert x.boom == 0 and r.t[-1] == pytest.approx(x.time + 0.2)
+    theta = r.series["theta[0]"]
+    assert np.max(theta) > math.pi / 2 + 1e-2 and theta[-1] < np.max(theta) - 1e-2   # past it, and back
+    assert r.status.value == "no-lockup"                                 # boom 1 still deploying
