@@ -14,7 +14,7 @@ Histories (one value per step, every stage; names with the boom's index in brack
 - ``kinetic_energy``, ``P_x``, ``P_y`` (linear momentum), ``H`` (angular momentum about the
   origin): u^T M v with u the whole system's rigid motions (M is constant for these elements);
   ``strain_energy`` of the booms (bending EI kappa^2/2 and axial EA eps^2/2 over the cubic
-  Hermite centre line, Gauss quadrature) and ``spring_energy`` of the active drive springs and
+  Hermite centre line, Gauss quadrature; kappa = r' x r'' / |r'|^2 as Exudyn's) and ``spring_energy`` of the active drive springs and
   spring latches (torque drives and laws have no potential: their work is the user's to add).
 
 Shapes: node positions of every boom at requested instants (the nearest step).
@@ -130,18 +130,19 @@ def _hermite(xi, h):
 
 
 def _curvature(X, e, xi, h):
-    """kappa = r' x r'' / |r'|^3 and |r'| of element e at points xi (samples x points)."""
+    """kappa = r' x r'' / |r'|^2 (Exudyn's CurvatureLocal of the cable, checked to 1e-14 in
+    tests/test_scenario.py) and |r'| of element e at points xi (samples x points)."""
     P = np.stack([X[:, e, :2], h * X[:, e, 2:], X[:, e + 1, :2], h * X[:, e + 1, 2:]], axis=1)   # N x 4 x 2
     d1, d2 = _hermite(np.atleast_1d(xi), h)
     r1, r2 = np.einsum("sp,nsc->npc", d1, P), np.einsum("sp,nsc->npc", d2, P)
     n1 = np.hypot(r1[..., 0], r1[..., 1])
-    return (r1[..., 0] * r2[..., 1] - r1[..., 1] * r2[..., 0]) / n1**3, n1
+    return (r1[..., 0] * r2[..., 1] - r1[..., 1] * r2[..., 0]) / n1**2, n1
 
 
 def strain_energy(b: A.BoomItems, X) -> np.ndarray:
     """Elastic energy of boom b per sample: over its elements the integral of EI kappa^2/2 +
     EA eps^2/2, the centre line the cubic Hermite interpolation of the nodes' positions and slopes
-    (the ANCF cable's own), kappa = r' x r'' / |r'|^3, eps = |r'| - 1 (5-point Gauss)."""
+    (the ANCF cable's own), kappa as Exudyn's (``_curvature``), eps = |r'| - 1 (5-point Gauss)."""
     h = b.boom.length / b.boom.n_el
     xi, wts = (_GAUSS[0] + 1) / 2, _GAUSS[1] / 2
     EA, EI = A.axial_stiffness(b.boom), b.boom.EI
@@ -211,7 +212,7 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
         series[f"w[{k}]"] = -b.sense * (-e1[1] * rx + e1[0] * ry)
         tx, ty = X[:, -1, 0] - hub[:, 0], X[:, -1, 1] - hub[:, 1]
         series[f"tip_x_hub[{k}]"], series[f"tip_y_hub[{k}]"] = c * tx + s_ * ty, -s_ * tx + c * ty
-        series[f"M_root[{k}]"] = _root_moments(model, b, Q)
+        series[f"M_root[{k}]"] = -b.sense * b.boom.EI * _curvature(X, 0, 0.0, b.boom.length / b.boom.n_el)[0][:, 0]
         series[f"M_latch[{k}]"] = np.full(N, math.nan)
         strain += strain_energy(b, X)
         locked = stage >= locked_at.get(k, np.inf)
@@ -220,22 +221,6 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
     series["P_x"], series["P_y"] = np.einsum("ij,ij->i", ux, MV), np.einsum("ij,ij->i", uy, MV)
     series["H"] = np.einsum("ij,ij->i", ur, MV)
     return t, stage, series
-
-
-def _root_moments(model: A.Model, b: A.BoomItems, Q) -> np.ndarray:
-    """EI kappa at the root of boom b's first element per sample, in the theta sense: Exudyn's
-    own CurvatureLocal (as the memo path's M_R), which differs from r' x r'' / |r'|^3 of the
-    Hermite centre line at the root by ~1 % at n_el = 4 (not yet explained)."""
-    import exudyn as exu
-
-    sd, vis = model.mbs.systemData, exu.ConfigurationType.Visualization
-    out = np.empty(len(Q))
-    for k, q in enumerate(Q):
-        sd.SetODE2Coordinates(q.tolist(), configuration=vis)
-        kappa = model.mbs.GetObjectOutputBody(b.elements[0], exu.OutputVariableType.CurvatureLocal, [0.0, 0.0, 0.0],
-                                              configuration=vis)
-        out[k] = -b.sense * b.boom.EI * float(np.ravel(kappa)[0])
-    return out
 
 
 def _latch_moments(model: A.Model, run: R.Run, t: np.ndarray, stage: np.ndarray, series: dict) -> None:

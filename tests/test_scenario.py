@@ -319,3 +319,22 @@ def test_no_latch_records_the_event_and_the_first_locked_end():
     theta = r.series["theta[0]"]
     assert np.max(theta) > math.pi / 2 + 1e-2 and theta[-1] < np.max(theta) - 1e-2   # past it, and back
     assert r.status.value == "no-lockup"                                 # boom 1 still deploying
+
+
+def test_root_moment_is_exudyns_curvature():
+    """M_root of the outputs (the Hermite centre line's r' x r'' / |r'|^2 at the root, over all
+    samples at once) is Exudyn's own CurvatureLocal of the first element, state by state."""
+    from boomdeploy.models import outputs as O
+
+    model = A.assemble(unequal_on_free_hub())
+    states = []
+    run.run_stages(model, states=states)
+    t, stage, series = O.histories(model, states, {})
+    sd, vis = model.mbs.systemData, exu.ConfigurationType.Visualization
+    for b in model.booms:
+        for k in range(0, len(states), 97):
+            sd.SetODE2Coordinates(states[k][2].tolist(), configuration=vis)
+            kappa = model.mbs.GetObjectOutputBody(b.elements[0], exu.OutputVariableType.CurvatureLocal,
+                                                  [0.0, 0.0, 0.0], configuration=vis)
+            assert series[f"M_root[{b.index}]"][k] == pytest.approx(-b.sense * b.boom.EI * np.ravel(kappa)[0],
+                                                                    rel=1e-12, abs=1e-12)
