@@ -74,8 +74,9 @@ def _parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="boomdeploy", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     run = sub.add_parser("run", help="deploy one case on one model and print the result")
-    run.add_argument("--model", choices=levels + ("exudyn",), default="f4",
-                     help="reduced level (the memo's, or ritz) or the Exudyn model (default f4)")
+    run.add_argument("--model", default="f4", help="an engine word: a reduced level (" + ", ".join(levels)
+                     + "), exudyn[:n_el=N:dtau=D], mujoco[:n=N:dt=D], a plug-in name or "
+                     "package.module:callable[:opt=val...] (default f4)")
     run.add_argument("--modes", type=_modes, help="ritz: number of modes N (default 2, 4, 8, 16 for k up to "
                      "0.3, 2, 10, beyond: tau_D within the full model's error bar + 1e-3; docs/ritz.md)")
     _add_case_arguments(run)
@@ -95,15 +96,16 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="print one JSON object")
 
     cmp_ = sub.add_parser("compare", help="one case on several models: the error table against the first")
-    cmp_.add_argument("--models", default="f4,linear", help="comma-separated: levels, ritz[:modes=N], exudyn[:n_el=N:dtau=D]")
+    cmp_.add_argument("--models", default="f4,linear", help="comma-separated engine words: levels, ritz[:modes=N], "
+                      "exudyn[:n_el=N:dtau=D], mujoco[:n=N], plug-ins, module:callable")
     _add_case_arguments(cmp_)
     cmp_.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS")
     cmp_.add_argument("--out", help="also write the table to this .csv or .md file")
     _add_allow_expensive(cmp_)
 
     sw = sub.add_parser("sweep", help="models over a range of one parameter; writes a CSV")
-    sw.add_argument("--models", default="f4", help="comma-separated: levels, ritz[:modes=N], "
-                    "exudyn[:n_el=N:dtau=D]")
+    sw.add_argument("--models", default="f4", help="comma-separated engine words: levels, ritz[:modes=N], "
+                    "exudyn[:n_el=N:dtau=D], mujoco[:n=N], plug-ins, module:callable")
     sw.add_argument("--param", choices=("k", "m_T", "m_R", "zeta", "n_el"), default="k")
     grid = sw.add_mutually_exclusive_group(required=True)
     grid.add_argument("--values", help="comma-separated values of the parameter")
@@ -142,7 +144,8 @@ EXIT = {"locked": 0, "no-lockup": 3, "failed": 4}
 def _run(args) -> int:
     case = Case(**_given(args))
     _check_post_lock(args.post_lock)
-    from .compare.engines import ExudynEngine, ReducedEngine
+    from .compare.engines import ExudynEngine, get_engine, safe_run
+    from .compare.plugins import as_engine
 
     if args.modes is not None and args.model != "ritz":
         raise ParameterError(f"--modes applies to --model ritz only, not to {args.model!r}")
@@ -155,10 +158,16 @@ def _run(args) -> int:
                                       ("--tol-w-lock", args.tol_w_lock),
                                       ("--allow-expensive", args.allow_expensive or None)) if v is not None]
         if given:
-            raise ParameterError(f"{', '.join(given)}: only for --model exudyn, not the reduced level "
+            raise ParameterError(f"{', '.join(given)}: only for --model exudyn, not "
                                  f"{args.model!r}")
-        engine = ReducedEngine(args.model, args.post_lock, tau_max=args.tau_max, modes=args.modes)
-    summary = engine(case).summary()
+        try:
+            engine = get_engine(args.model, post_lock_periods=args.post_lock)
+            changes = {k: v for k, v in (("tau_max", args.tau_max), ("modes", args.modes)) if v is not None}
+            if changes:
+                engine = as_engine(engine, **changes)
+        except ParameterError as exc:
+            raise ParameterError(f"argument --model: {exc}") from None
+    summary = {**safe_run(engine, case).summary(), "engine": _describe(engine)}
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -211,6 +220,11 @@ def _write_scenario_result(result, summary, args) -> None:
     w.writerows(zip(*(c.tolist() for c in cols.values())))
     atomic_write(base + ".csv", text.getvalue())
     atomic_write(base + ".json", json.dumps({**summary, "provenance": provenance.stamp()}, indent=2))
+
+def _describe(engine) -> dict:
+    from .compare.plugins import describe
+
+    return describe(engine)
 
 
 def _check_post_lock(periods):
@@ -266,7 +280,7 @@ def _compare(args) -> int:
     if len(engines) < 2:
         raise ParameterError("--models needs at least two models to compare")
     results, rows = compare_case(case, engines)
-    meta = {"case": case.as_dict(), "reference": engines[0].name,
+    meta = {"case": case.as_dict(), "reference": engines[0].name, "engines": [_describe(e) for e in engines],
             "results": [{k: v for k, v in r.summary().items() if k not in ("case", "provenance", "info")}
                         for r in results]}
     print(markdown_text(rows, meta, f"Errors against {engines[0].name}"), end="")
@@ -336,7 +350,8 @@ def _sweep(args) -> int:
     check_folder("--cache", args.cache)
     result = sweep(engines, cases, cache_dir=args.cache, refresh=args.no_cache, workers=args.workers,
                    scheduler=args.scheduler, progress=not args.quiet)
-    meta = {"sweep": {"param": args.param, "values": vals, "models": [e.key for e in engines], **{
+    meta = {"sweep": {"param": args.param, "values": vals, "models": [e.key for e in engines],
+                      "engines": [_describe(e) for e in engines], **{
         k: (v if v != math.inf else "inf") for k, v in base.items()}}}
     out = Path(args.out)
     failures = out.with_name(out.stem + ".failures.csv")
@@ -376,6 +391,8 @@ def format_table(summary: dict) -> str:
             v, e = summary[key], errors.get(key)
             rows.append((key, "-" if v is None else f"{v:.10g}" + ("" if e is None else f" +- {e:.2g}")))
     rows += [("warning", w["message"]) for w in summary.get("warnings", [])]
+    if "engine" in summary:
+        rows.append(("engine version", summary["engine"]["version"]))
     rows.append(("boomdeploy", summary["provenance"]["boomdeploy"]))
     width = max(len(str(k)) for k, _ in rows)
     return "\n".join(f"{str(k):<{width}}  {v}" for k, v in rows)

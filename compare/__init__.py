@@ -10,20 +10,26 @@ single run through an engine does not pay for it.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ..case import Case
 from ..result import Deployment
 from .engines import Adapter, Engine, ExudynEngine, ReducedEngine, get_engine, safe_run
 from .files import write_table
 from .sweep import SweepResult, sweep
 
-_MATCH = ("matched", "pair_errors", "resample")
+if TYPE_CHECKING:
+    from .match import PairErrors
+
+_MATCH = ("matched", "pair_errors", "resample", "PairErrors", "to_frame")
 
 __all__ = ["Engine", "ReducedEngine", "ExudynEngine", "Adapter", "get_engine", "safe_run", "compare_case",
-           "matched", "pair_errors", "resample", "sweep", "SweepResult", "write_table"]
+           "matched", "pair_errors", "PairErrors", "resample", "sweep", "SweepResult", "write_table", "to_frame"]
 
 
-def compare_case(case: Case, engines: list[Engine]) -> tuple[list[Deployment], list[dict]]:
-    """Run ``case`` on every engine; error rows of each engine against the first one."""
+def compare_case(case: Case, engines: list[Engine]) -> tuple[list[Deployment], list[PairErrors]]:
+    """Run ``case`` on every engine (each result checked against the schema); the errors of each
+    engine against the first one (``to_frame(rows)`` makes a DataFrame of them)."""
     from .match import pair_errors
 
     results = [safe_run(e, case) for e in engines]

@@ -7,9 +7,14 @@ compare/ knows engines only through this interface:
     engine(case)  -> boomdeploy.Deployment
     engine.check(case)  optional: ParameterError before a sweep starts (e.g. a cost guard)
 
-The reduced levels and the Exudyn model are the first engines; a third-party code plugs in with
-``Adapter`` (see docs/engines.md).  Engines are small frozen dataclasses, so they pickle into
-process pools and Dask workers.
+and, optionally, ``engine.version`` (written into tables and reports; compare/plugins.py
+``engine_version``), ``engine.post_lock_periods`` and ``engine.refined()`` (the same engine on a
+finer discretisation, for certification's convergence column).
+
+The reduced levels, the Exudyn model and MuJoCo (compare/mujoco_engine.py) are built in; a
+third-party code plugs in with ``Adapter`` or a ``module:callable`` word (compare/plugins.py,
+docs/engines.md).  Engines are small frozen dataclasses, so they pickle into process pools and
+Dask workers.  Every result passes the schema check (compare/schema.py) in ``safe_run``.
 """
 from __future__ import annotations
 
@@ -58,12 +63,16 @@ class ReducedEngine:
         return self.level if self.modes is None else f"{self.level}:modes={self.modes}"
 
     @property
-    def key(self) -> str:
+    def version(self) -> str:
         v = stamp()
+        return f"{v['boomdeploy']}+{v['source']}+numba{v['numba']}"
+
+    @property
+    def key(self) -> str:
         options = {"post_lock_periods": self.post_lock_periods, "tau_max": self.tau_max}
         if self.modes is not None:
             options["modes"] = self.modes
-        return _key(self.name, options, f"{v['boomdeploy']}+{v['source']}+numba{v['numba']}")
+        return _key(self.name, options, self.version)
 
     def __call__(self, case: Case) -> Deployment:
         from ..reduced import default_tolerances, deploy
@@ -99,10 +108,23 @@ class ExudynEngine:
         plan(case, **self._options())
 
     @property
-    def key(self) -> str:
+    def version(self) -> str:
         v = stamp()
+        return f"{v['boomdeploy']}+{v['source']}+exudyn{v['exudyn']}"
+
+    @property
+    def key(self) -> str:
         options = {f: getattr(self, f) for f in self.__dataclass_fields__ if f != "allow_expensive"}
-        return _key(self.name, options, f"{v['boomdeploy']}+{v['source']}+exudyn{v['exudyn']}")
+        return _key(self.name, options, self.version)
+
+    def refined(self) -> "ExudynEngine":
+        """The convergence check of certification: twice the elements and half the step, or,
+        where those are chosen by the accuracy target, half the targets."""
+        from dataclasses import replace
+
+        if self.n_el is None or self.dtau is None:
+            return replace(self, tol_tau_D=self.tol_tau_D / 2, tol_w_lock=self.tol_w_lock / 2)
+        return replace(self, n_el=2 * self.n_el, dtau=self.dtau / 2)
 
     def __call__(self, case: Case) -> Deployment:
         from ..models import deploy
@@ -119,22 +141,40 @@ class ExudynEngine:
 
 @dataclass(frozen=True)
 class Adapter:
-    """A third-party engine: ``fn(case) -> Deployment`` under a name and a version.
+    """A third-party engine: ``fn(case, **options) -> Deployment`` under a name and a version.
 
-    ``fn`` must be a module-level function (so that it pickles for process pools); ``options``
-    are what the caller wants in the cache key besides name and version."""
+    ``fn`` must be a module-level function (so that it pickles for process pools).  ``options``
+    are passed to it as keyword arguments and are part of the cache key, so the two never
+    disagree; ``post_lock_periods`` (when not None) is passed too, and fn must then accept it.
+    ``Adapter.from_function(fn, **options)`` takes name and version from the function's module
+    (compare/plugins.py)."""
 
     name: str
-    fn: Callable[[Case], Deployment]
+    fn: Callable[..., Deployment]
     version: str
     options: dict = field(default_factory=dict)
+    post_lock_periods: float | None = None
+
+    def __post_init__(self):
+        from .plugins import check_adapter
+
+        check_adapter(self)
+
+    @classmethod
+    def from_function(cls, fn: Callable[..., Deployment], *, name: str | None = None,
+                      version: str | None = None, post_lock_periods: float | None = None,
+                      **options) -> "Adapter":
+        from .plugins import adapter
+
+        return adapter(fn, name=name, version=version, post_lock_periods=post_lock_periods, **options)
 
     @property
     def key(self) -> str:
-        return _key(self.name, self.options, self.version)
+        return _key(self.name, {**self.options, "post_lock_periods": self.post_lock_periods}, self.version)
 
     def __call__(self, case: Case) -> Deployment:
-        return self.fn(case)
+        extra = {} if self.post_lock_periods is None else {"post_lock_periods": self.post_lock_periods}
+        return self.fn(case, **self.options, **extra)
 
 
 def _option(text: str):
@@ -149,10 +189,14 @@ def _option(text: str):
 
 
 def get_engine(spec: str, *, post_lock_periods: float | None = None) -> Engine:
-    """An engine from a CLI word: a level name ("f4", "rigid", "ritz[:modes=8]", ...) or
-    "exudyn[:n_el=32:dtau=5e-4]" (options: the fields of ExudynEngine)."""
-    from ..reduced.levels import BY_NAME, NAMES
+    """An engine from a CLI word: a level name ("f4", "rigid", "ritz[:modes=8]", ...),
+    "exudyn[:n_el=32:dtau=5e-4]" (options: the fields of ExudynEngine), "mujoco[:n=20:dt=1e-4]",
+    an installed plug-in's name or "package.module:callable[:opt=val...]" (compare/plugins.py)."""
+    from ..reduced.levels import BY_NAME
+    from .plugins import is_import_word, plugin
 
+    if is_import_word(spec):
+        return plugin(spec, post_lock_periods=post_lock_periods)
     name, *opts = spec.strip().split(":")
     options = {}
     for item in filter(None, opts):
@@ -174,17 +218,27 @@ def get_engine(spec: str, *, post_lock_periods: float | None = None) -> Engine:
         if unknown:
             raise ParameterError(f"unknown exudyn option(s) {sorted(unknown)}; known: {', '.join(sorted(known))}")
         return ExudynEngine(post_lock_periods=post_lock_periods, **options)
-    raise ParameterError(f"unknown model {name!r}; known: {', '.join(NAMES)}, exudyn")
+    if name == "mujoco":
+        from .mujoco_engine import MujocoEngine
+
+        return MujocoEngine.from_options(post_lock_periods=post_lock_periods, **options)
+    from .plugins import plugin
+
+    return plugin(spec, post_lock_periods=post_lock_periods)
 
 
 def safe_run(engine: Engine, case: Case) -> Deployment:
-    """Run one engine on one case; an exception becomes a failed result with its reason."""
+    """Run one engine on one case; an exception becomes a failed result with its reason, a result
+    that breaks the schema (compare/schema.py) a failed one naming the engine and the field."""
     from ..result import Failure, Status
 
+    from .schema import checked
+
     try:
-        return engine(case)
+        result = engine(case)
     except ParameterError:
         raise
     except Exception as exc:  # a broken engine is a recorded failure, not the end of a sweep
-        return Deployment(case, engine.name, Status.FAILED, f"{type(exc).__name__}: {exc}",
-                          failure=Failure.EXCEPTION)
+        return Deployment(case, engine.name, Status.FAILED, f"engine {engine.name!r} raised "
+                          f"{type(exc).__name__}: {exc}", failure=Failure.EXCEPTION)
+    return checked(engine.name, case, result, getattr(engine, "post_lock_periods", None))

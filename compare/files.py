@@ -68,6 +68,11 @@ def _cell(x):
     return "" if x is None else str(x)
 
 
+def _dicts(rows) -> list[dict]:
+    """Plain rows, or typed records (PairErrors, certification rows) by their ``as_dict()``."""
+    return [r.as_dict() if hasattr(r, "as_dict") else r for r in rows]
+
+
 def columns(rows: list[dict]) -> list[str]:
     """The union of the rows' keys in first-seen order; provenance goes in the header instead."""
     cols: list[str] = []
@@ -78,6 +83,7 @@ def columns(rows: list[dict]) -> list[str]:
 
 def csv_text(rows: list[dict], meta: dict) -> str:
     """CSV with the provenance and the caller's metadata as '# ' lines first (pandas: comment='#')."""
+    rows = _dicts(rows)
     out = io.StringIO()
     for key, value in {**meta, "provenance": stamp()}.items():
         out.write(f"# {key}: {json.dumps(value, sort_keys=True)}\n")
@@ -90,6 +96,7 @@ def csv_text(rows: list[dict], meta: dict) -> str:
 
 
 def markdown_text(rows: list[dict], meta: dict, title: str) -> str:
+    rows = _dicts(rows)
     cols = columns(rows)
     lines = [f"# {title}", ""]
     lines += [f"- {key}: `{json.dumps(value, sort_keys=True)}`" for key, value in {**meta, "provenance": stamp()}.items()]

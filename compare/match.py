@@ -7,6 +7,7 @@ motions they resolve.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -45,28 +46,67 @@ def _diff(x: float, y: float) -> float:
     return x - y if math.isfinite(x) and math.isfinite(y) else math.nan
 
 
-def pair_errors(a: Deployment, b: Deployment, n_points: int = 2001) -> dict:
-    """Error metrics of ``a`` against ``b``: max abs and RMS of theta, v/L, w/L over the matched
-    window, the differences in tau_D, w_lock and the peak root moment (nan where absent), the sum
-    of both engines' error bars of each (``bars_<q>``), and both engines' warnings."""
-    row = {"model": a.model, "against": b.model, "status": a.status.value, "against_status": b.status.value}
+@dataclass(frozen=True)
+class PairErrors:
+    """Errors of engine ``model`` against engine ``against`` on one case (nan where absent):
+    max abs and RMS of theta [rad], v/L, w/L over the matched window [0, tau_end], and the
+    differences (model - against) of tau_D, w_lock and the peak post-lock-up root moment; the sum
+    of both engines' error bars of each (``bars_<q>``: a difference within them is no
+    disagreement), and both engines' warnings."""
+
+    model: str
+    against: str
+    status: str
+    against_status: str
+    tau_end: float = math.nan
+    theta_max_abs: float = math.nan
+    theta_rms: float = math.nan
+    v_max_abs: float = math.nan
+    v_rms: float = math.nan
+    w_max_abs: float = math.nan
+    w_rms: float = math.nan
+    d_tau_D: float = math.nan
+    d_w_lock: float = math.nan
+    d_M_R_peak: float = math.nan
+    bars_tau_D: float = 0.0
+    bars_w_lock: float = 0.0
+    bars_M_R_peak: float = 0.0
+    warnings: str = ""
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+def to_frame(records, index: str | None = None):
+    """A pandas DataFrame of typed records (each with ``as_dict()``) or of plain rows (the
+    ``frames`` extra: ``pip install boomdeploy[frames]``)."""
+    try:
+        import pandas as pd
+    except ImportError:
+        raise ImportError("to_frame() needs pandas: pip install 'boomdeploy[frames]'") from None
+    rows = [r.as_dict() if hasattr(r, "as_dict") else dict(r) for r in records]
+    frame = pd.DataFrame(rows)
+    return frame.set_index(index) if index is not None and not frame.empty else frame
+
+
+def pair_errors(a: Deployment, b: Deployment, n_points: int = 2001) -> PairErrors:
+    """Error metrics of ``a`` against ``b`` (PairErrors)."""
+    found = {}
     if a.histories is not None and b.histories is not None:
         m = matched(a, b, n_points)
-        row["tau_end"] = float(m.tau[-1])
+        found["tau_end"] = float(m.tau[-1])
         for name in SIGNALS:
             e = m.a[name] - m.b[name]
-            row[f"{name}_max_abs"] = float(np.max(np.abs(e)))
-            row[f"{name}_rms"] = float(np.sqrt(np.mean(e**2)))
-    row["d_tau_D"] = _diff(a.tau_D, b.tau_D)
-    row["d_w_lock"] = _diff(a.w_lock, b.w_lock)
+            found[f"{name}_max_abs"] = float(np.max(np.abs(e)))
+            found[f"{name}_rms"] = float(np.sqrt(np.mean(e**2)))
     pa = a.post_lock.M_R_peak if a.post_lock else math.nan
     pb = b.post_lock.M_R_peak if b.post_lock else math.nan
-    row["d_M_R_peak"] = _diff(pa, pb)
     # the two engines' error bars added: a difference within them is no disagreement
-    for q in ("tau_D", "w_lock", "M_R_peak"):
-        row[f"bars_{q}"] = _bar(a, q) + _bar(b, q)
-    row["warnings"] = "; ".join(f"{r.model}: {w.kind.value}" for r in (a, b) for w in r.warnings)
-    return row
+    bars = {f"bars_{q}": _bar(a, q) + _bar(b, q) for q in ("tau_D", "w_lock", "M_R_peak")}
+    warnings = "; ".join(f"{r.model}: {w.kind.value}" for r in (a, b) for w in r.warnings)
+    return PairErrors(model=a.model, against=b.model, status=a.status.value, against_status=b.status.value,
+                      d_tau_D=_diff(a.tau_D, b.tau_D), d_w_lock=_diff(a.w_lock, b.w_lock),
+                      d_M_R_peak=_diff(pa, pb), warnings=warnings, **bars, **found)
 
 
 def _bar(r: Deployment, q: str) -> float:

@@ -28,6 +28,7 @@ from ..result import QUANTITIES
 from .cache import Cache
 from .engines import Engine, safe_run
 from .progress import Progress, counting
+from .plugins import engine_version
 
 
 @dataclass(frozen=True)
@@ -48,7 +49,8 @@ def row(point: Point) -> dict:
     errors = s["errors"] or {}
     flat = {f"{q}_err": errors.get(q) for q in QUANTITIES}
     kinds = ";".join(sorted({w["kind"] for w in s["warnings"]}))
-    return {**point.case.as_dict(), "model": point.engine.name, "engine_key": point.engine.key,
+    return {**point.case.as_dict(), "model": point.engine.name, "engine_version": engine_version(point.engine),
+            "engine_key": point.engine.key,
             **{k: v for k, v in s.items() if k not in ("case", "model")}, **flat, "warning_kinds": kinds}
 
 
@@ -109,6 +111,12 @@ class SweepResult:
     def failures(self) -> list[dict]:
         """Points that did not lock up (failed or no-lockup), with their reasons."""
         return [r for r in self.rows if r["status"] != "locked"]
+
+    def to_frame(self):
+        """The rows as a pandas DataFrame (the ``frames`` extra)."""
+        from .match import to_frame
+
+        return to_frame(self.rows)
 
 
 def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathLike | None = None,

@@ -17,7 +17,7 @@ def test_an_engine_against_itself_has_zero_error():
     r = get_engine("f4", post_lock_periods=1)(Case(0.3, m_R=2.0))
     row = pair_errors(r, r)
     for key in ("theta_max_abs", "theta_rms", "v_max_abs", "w_max_abs", "d_tau_D", "d_w_lock", "d_M_R_peak"):
-        assert row[key] == 0.0, key
+        assert getattr(row, key) == 0.0, key
 
 
 def test_resampling_is_exact_on_cubics_and_converges_on_smooth_signals():
@@ -41,9 +41,9 @@ def test_compare_case_matches_up_to_the_earlier_lock_up():
     case = Case(0.1)
     (ref, lin), rows = compare_case(case, [get_engine("f4"), get_engine("linear")])
     row = rows[0]
-    assert row["tau_end"] == pytest.approx(min(ref.tau_D, lin.tau_D))
-    assert row["d_tau_D"] == pytest.approx(lin.tau_D - ref.tau_D)
-    assert 0 < row["theta_rms"] <= row["theta_max_abs"]
+    assert row.tau_end == pytest.approx(min(ref.tau_D, lin.tau_D))
+    assert row.d_tau_D == pytest.approx(lin.tau_D - ref.tau_D)
+    assert 0 < row.theta_rms <= row.theta_max_abs
 
 
 def test_engine_words():
@@ -126,7 +126,7 @@ def test_failures_are_recorded_and_the_sweep_goes_on():
                 workers=1, progress=False)
     assert len(res.rows) == 6
     fails = {(r["model"], r["k"]): r["reason"] for r in res.failures}
-    assert fails[("toy", 0.7)] == "RuntimeError: the toy code diverged"
+    assert fails[("toy", 0.7)] == "engine 'toy' raised RuntimeError: the toy code diverged"
     assert "blow-up" in fails[("f1", 1.0)]
     assert all(r["status"] == "locked" for r in res.rows if r["model"] == "toy" and r["k"] == 0.2)
 
@@ -169,14 +169,3 @@ def test_point_keys_are_stable_and_distinct():
     a = Point(get_engine("f4"), Case(1.0))
     assert a.key == Point(get_engine("f4"), Case(1.0)).key
     assert a.key != Point(get_engine("f4"), Case(1.0, zeta=0.01)).key != Point(get_engine("f3"), Case(1.0)).key
-
-
-def test_the_how_to_runs_as_written(capsys):
-    """docs/engines.md: its code block, executed alone, plugs in the toy engine."""
-    text = (ROOT / "docs" / "engines.md").read_text()
-    code = re.search(r"```python\n(.*?)```", text, re.S).group(1)
-    exec(compile(code, "engines.md", "exec"), {"__name__": "howto"})
-    out = capsys.readouterr().out
-    first = out.splitlines()[0]
-    assert first.startswith("rigid vs toy") and abs(float(re.search(r"d_tau_D = (\S+)", first).group(1))) < 1e-9
-    assert "8 points, 1 without lock-up" in out

@@ -1,0 +1,203 @@
+"""Engines from outside the project: ``module:callable`` words, the ``boomdeploy.engines``
+entry-point group, and ``Adapter.from_function``.
+
+A CLI word (``--models``, ``run --model``, ``certify``) names an engine one of three ways:
+
+    f4 | exudyn:n_el=32 | mujoco:n=20        a built-in engine (compare/engines.py get_engine)
+    mycode                                    a name an installed package registers in the entry-point
+                                              group ``boomdeploy.engines`` (built-in names win)
+    package.module:callable[:opt=val...]      found on the Python path as imports are (the working
+                                              folder first, as ``python -m`` does)
+
+The callable is either a function ``fn(case, **options) -> Deployment`` (wrapped in an Adapter,
+the options passed as keyword arguments and written into the cache key by themselves), or an
+engine object (name, key, __call__); a frozen dataclass engine takes the options as field
+values.  ``post_lock_periods`` reaches every engine: a function must accept it as a keyword, an
+engine object as a field; one that cannot gets a clear error before anything runs.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import importlib
+import inspect
+import json
+import os
+import sys
+from importlib import metadata
+
+from ..case import ParameterError
+
+GROUP = "boomdeploy.engines"
+BUILTIN = ("exudyn", "mujoco")     # besides the reduced levels
+
+
+def _builtin_names() -> tuple[str, ...]:
+    from ..reduced.levels import NAMES
+
+    return NAMES + BUILTIN
+
+
+def is_import_word(spec: str) -> bool:
+    """``module:callable[...]``: a second ':' field that is no ``name=value`` option."""
+    head, *rest = spec.strip().split(":")
+    return bool(rest) and "=" not in rest[0] and head not in _builtin_names()
+
+
+def _value(text: str):
+    from .engines import _option
+
+    try:
+        return _option(text)
+    except ParameterError:
+        return text           # plug-in options may be words (a solver's name)
+
+
+def _options(items: list[str], spec: str) -> dict:
+    options = {}
+    for item in filter(None, items):
+        k, sep, v = item.partition("=")
+        if not sep or not k.strip():
+            raise ParameterError(f"engine option must be name=value, got {item!r} in {spec!r}")
+        options[k.strip()] = _value(v.strip())
+    return options
+
+
+def entry_points() -> dict:
+    """The installed plug-ins: name -> entry point of the group ``boomdeploy.engines``."""
+    return {ep.name: ep for ep in metadata.entry_points(group=GROUP)}
+
+
+def plugin(spec: str, *, post_lock_periods: float | None = None):
+    """The engine of a plug-in word (an entry-point name or ``module:callable``, options after ':')."""
+    text = spec.strip()
+    if is_import_word(text):
+        module_name, attr, *items = text.split(":")
+        obj = _import(module_name.strip(), attr.strip(), text)
+        name = f"{module_name.strip()}:{attr.strip()}"
+    else:
+        name, *items = text.split(":")
+        eps = entry_points()
+        if name not in eps:
+            known = ", ".join(_builtin_names() + tuple(sorted(eps)))
+            raise ParameterError(f"unknown model {name!r}; known: {known}; or give package.module:callable "
+                                 "(see docs/engines.md)")
+        try:
+            obj = eps[name].load()
+        except Exception as exc:
+            raise ParameterError(f"the plug-in {name!r} ({eps[name].value}) does not load: "
+                                 f"{type(exc).__name__}: {exc}") from None
+    return as_engine(obj, name=name, post_lock_periods=post_lock_periods, **_options(items, text))
+
+
+def _import(module_name: str, attr: str, spec: str):
+    if os.getcwd() not in sys.path and "" not in sys.path:
+        sys.path.insert(0, os.getcwd())      # as `python -m` does: the working folder's modules first
+    try:
+        obj = importlib.import_module(module_name)
+    except Exception as exc:
+        raise ParameterError(f"engine {spec!r}: cannot import module {module_name!r}: "
+                             f"{type(exc).__name__}: {exc}") from None
+    for part in attr.split("."):
+        if not hasattr(obj, part):
+            raise ParameterError(f"engine {spec!r}: module {module_name!r} has no {attr!r}")
+        obj = getattr(obj, part)
+    return obj
+
+
+def is_engine(obj) -> bool:
+    return callable(obj) and not inspect.isfunction(obj) and not inspect.isclass(obj) \
+        and hasattr(obj, "name") and hasattr(obj, "key")
+
+
+def as_engine(obj, *, name: str | None = None, post_lock_periods: float | None = None, **options):
+    """An engine from a function (wrapped in an Adapter) or an engine object (options as fields)."""
+    if is_engine(obj):
+        changes = dict(options)
+        if post_lock_periods is not None:
+            changes["post_lock_periods"] = post_lock_periods
+        if not changes:
+            return obj
+        if not dataclasses.is_dataclass(obj):
+            raise ParameterError(f"engine {obj.name!r} is not a dataclass: it takes no options "
+                                 f"({', '.join(sorted(changes))})")
+        fields = {f.name for f in dataclasses.fields(obj)}
+        unknown = sorted(set(changes) - fields)
+        if unknown:
+            raise ParameterError(f"engine {obj.name!r} has no option(s) {unknown}; its fields: {sorted(fields)}")
+        return dataclasses.replace(obj, **changes)
+    if not callable(obj) or inspect.isclass(obj):
+        raise ParameterError(f"engine {name!r} is {type(obj).__name__}, neither a function of a Case nor an "
+                             "engine object")
+    return adapter(obj, name=name, post_lock_periods=post_lock_periods, **options)
+
+
+def adapter(fn, *, name: str | None = None, version: str | None = None,
+            post_lock_periods: float | None = None, **options):
+    """``Adapter.from_function``: name defaults to ``module:function``, version to the module's
+    ``__version__`` or its distribution's version, with a hash of the module's source appended
+    (so editing the file reruns a cached sweep)."""
+    from .engines import Adapter
+
+    module = sys.modules.get(getattr(fn, "__module__", None) or "")
+    if name is None:
+        name = f"{getattr(fn, '__module__', '?')}:{getattr(fn, '__qualname__', type(fn).__name__)}"
+    if version is None:
+        version = _module_version(module)
+    return Adapter(name=name, fn=fn, version=version, options=options, post_lock_periods=post_lock_periods)
+
+
+def _module_version(module) -> str:
+    if module is None:
+        return "unversioned"
+    version = getattr(module, "__version__", None)
+    if version is None:
+        top = module.__name__.split(".")[0]
+        dists = metadata.packages_distributions().get(top, [])
+        version = metadata.version(dists[0]) if dists else "unversioned"
+    try:
+        source = inspect.getsource(module).encode()
+    except (OSError, TypeError):
+        return str(version)
+    return f"{version}+src{hashlib.sha256(source).hexdigest()[:10]}"
+
+
+def check_adapter(a) -> None:
+    """An Adapter's parts, checked when it is made (the message names what is wrong)."""
+    if not isinstance(a.name, str) or not a.name.strip():
+        raise ParameterError(f"engine name must be non-empty text, got {a.name!r}")
+    if not callable(a.fn):
+        raise ParameterError(f"engine {a.name!r}: fn must be callable, got {a.fn!r}")
+    if not isinstance(a.version, str):
+        raise ParameterError(f"engine {a.name!r}: version must be text, got {a.version!r}")
+    try:
+        json.dumps(a.options, sort_keys=True)
+    except TypeError:
+        raise ParameterError(f"engine {a.name!r}: options must be numbers, text or booleans (they go "
+                             f"into the cache key), got {a.options!r}") from None
+    if a.post_lock_periods is not None:
+        from ..result import check_periods
+
+        check_periods("post_lock_periods", a.post_lock_periods)
+    extra = {} if a.post_lock_periods is None else {"post_lock_periods": a.post_lock_periods}
+    try:
+        sig = inspect.signature(a.fn)
+    except (TypeError, ValueError):
+        return                          # a builtin without a signature: found out when it runs
+    try:
+        sig.bind(None, **a.options, **extra)
+    except TypeError as exc:
+        what = "post_lock_periods" if extra and "post_lock_periods" in str(exc) else "option"
+        raise ParameterError(f"engine {a.name!r} does not take this {what}: {exc} (its signature: "
+                             f"{getattr(a.fn, '__name__', a.fn)}{sig})") from None
+
+
+def engine_version(engine) -> str | None:
+    """The version an engine states (None if it states none)."""
+    v = getattr(engine, "version", None)
+    return None if v is None else str(v)
+
+
+def describe(engine) -> dict:
+    """Name, version and cache key of an engine: what tables and reports record."""
+    return {"name": engine.name, "version": engine_version(engine), "key": engine.key}
