@@ -129,6 +129,18 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument("--out", help="also write the histories (CSV) and the summary (JSON) into this folder")
     sim.add_argument("--nondimensional", action="store_true", help="outputs over the scenario's [scales]")
 
+    cert = sub.add_parser("certify", help="certify an engine against the reference table: DIR/report.md, "
+                          "report.html, errors.csv; exit status 0 when it passes, 1 when not")
+    cert.add_argument("engine", metavar="SPEC", help="engine word: a level, exudyn[:...], mujoco[:n=N:dt=D], "
+                      "a plug-in name or package.module:callable[:opt=val...]")
+    cert.add_argument("--out", default="certification", help="report folder (default certification/)")
+    cert.add_argument("--cases", help="comma-separated reference case names (default: all)")
+    cert.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    cert.add_argument("--convergence", type=int, metavar="N", help="reference cases rerun on the engine's "
+                      "refined discretisation (default 3; 0: none)")
+    cert.add_argument("--no-plots", action="store_true", help="no history plots")
+    cert.add_argument("--no-progress", action="store_true", help="no progress lines")
+
     rep = sub.add_parser("reproduce", help="regenerate the memo's figures 3-9, check its claims, and more")
     rep.add_argument("--out", default="out", help="output folder (default out/); its cache/ makes reruns cheap")
     rep.add_argument("--quick", action="store_true", help="coarse grids and meshes (minutes -> seconds)")
@@ -368,6 +380,30 @@ def _sweep(args) -> int:
     return 0
 
 
+def _certify(args) -> int:
+    from .compare import get_engine
+    from .compare.certify import certify
+    from .compare.certify_report import write_report
+
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    try:
+        engine = get_engine(args.engine)
+    except ParameterError as exc:
+        raise ParameterError(f"argument SPEC: {exc}") from None
+    if not args.no_plots:
+        import matplotlib
+
+        matplotlib.use("Agg")          # files only: the CLI chooses the backend, the package never does
+    say = None if args.no_progress else (lambda line: print(line, file=sys.stderr, flush=True))
+    cases = None if args.cases is None else [c.strip() for c in args.cases.split(",") if c.strip()]
+    cert = certify(engine, cases=cases, workers=args.workers, convergence=args.convergence, progress=say)
+    report = write_report(cert, args.out, plots=not args.no_plots)
+    print(cert.summary())
+    print(f"report: {report} and {report.with_suffix('.html')}")
+    return 0 if cert.passed else 1
+
+
 def _reproduce(args) -> int:
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
@@ -408,8 +444,8 @@ def main(argv=None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _one_line_warning
-            return {"run": _run, "compare": _compare, "sweep": _sweep, "reproduce": _reproduce,
-                    "simulate": _simulate}[args.command](args)
+            return {"run": _run, "compare": _compare, "sweep": _sweep, "certify": _certify,
+                    "reproduce": _reproduce, "simulate": _simulate}[args.command](args)
     except ParameterError as exc:
         name = str(exc).split()[0]
         where = f"argument {FLAGS[name]}: " if name in FLAGS else ""

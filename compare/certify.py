@@ -1,0 +1,266 @@
+"""Certification: an engine against the reference table (compare/reference.py), one verdict.
+
+``certify(engine)`` runs the engine on every reference case (with the case's post-lock window),
+checks each result against the result schema (compare/schema.py, inside ``safe_run``), compares
+its scalars with the reference and its error bars, and, where the engine has a discretisation of
+its own (``engine.refined()``), reruns a few cases on the finer one.  ``write_report`` writes
+DIR/report.md, DIR/report.html, DIR/errors.csv and the history plots.
+
+The rule, per case and quantity q in (tau_D, w_lock, theta_dot_lock, v_lock, M_R_peak):
+
+    |q_engine - q_ref| <= bar_ref(q) + abs(q) + rel(q) |q_ref|            (TOLERANCES)
+
+bar_ref: the reference's own error bar (0 where it has none); abs, rel: what this project allows an
+engine beyond it (1e-3 in tau_D, 2e-3 in w_lock and v_lock over L, 2 % of theta_dot_lock (+2e-2),
+1 % of M_R_peak (+2e-3)).  A quantity the reference does not give (nan) is not judged.  A case
+passes when the engine's status is the reference's and every judged quantity is inside.
+Fragile cases (the reference's theta came close to pi/2 before it crossed, Concern.FRAGILE_PASSAGE:
+a small change of the model can move the first passage to the near miss) are marked and judged
+with FRAGILE_FACTOR times the allowance.  The engine passes when every case passes.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+from ..case import Case, ParameterError
+from ..result import QUANTITIES, Deployment, Status
+from .engines import safe_run
+from .match import PairErrors, pair_errors, to_frame
+from .plugins import describe
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """What an engine may differ from the reference beyond its error bar: abs + rel |reference|."""
+
+    abs: float
+    rel: float = 0.0
+
+    def allowed(self, reference: float, bar: float, factor: float = 1.0) -> float:
+        return factor * ((bar if math.isfinite(bar) else 0.0) + self.abs + self.rel * abs(reference))
+
+
+TOLERANCES = {"tau_D": Tolerance(1e-3), "w_lock": Tolerance(2e-3), "theta_dot_lock": Tolerance(2e-2, 2e-2),
+              "v_lock": Tolerance(2e-3), "M_R_peak": Tolerance(2e-3, 1e-2)}
+FRAGILE_FACTOR = 10.0
+CONVERGENCE_CASES = 3     # reference cases rerun on the engine's refined discretisation
+
+
+@dataclass(frozen=True)
+class Check:
+    """One quantity of one case: engine value, reference value, its bar, the allowance, verdict
+    (None: not judged, the reference or the engine gives no value)."""
+
+    quantity: str
+    engine: float
+    reference: float
+    bar: float
+    allowed: float
+    passed: bool | None
+
+    @property
+    def error(self) -> float:
+        return self.engine - self.reference
+
+
+@dataclass(frozen=True)
+class CaseReport:
+    name: str
+    case: Case
+    fragile: bool
+    reference_status: Status
+    status: Status
+    reason: str
+    checks: tuple[Check, ...]
+    histories: PairErrors | None
+    seconds: float
+    problems: tuple[str, ...]
+
+    @property
+    def passed(self) -> bool:
+        return not self.problems
+
+    def as_dict(self) -> dict:
+        row = {"case": self.name, **self.case.as_dict(), "fragile": self.fragile, "verdict":
+               "pass" if self.passed else "FAIL", "status": self.status.value,
+               "reference_status": self.reference_status.value}
+        for c in self.checks:
+            row[f"{c.quantity}"] = c.engine
+            row[f"{c.quantity}_ref"] = c.reference
+            row[f"{c.quantity}_bar"] = c.bar
+            row[f"d_{c.quantity}"] = c.error
+            row[f"{c.quantity}_allowed"] = c.allowed
+        if self.histories is not None:
+            row["theta_max_abs"] = self.histories.theta_max_abs
+            row["w_max_abs"] = self.histories.w_max_abs
+        row["seconds"] = self.seconds
+        row["problems"] = "; ".join(self.problems)
+        return row
+
+
+@dataclass(frozen=True)
+class Convergence:
+    """One case on the engine and on its refined discretisation: the change of each scalar."""
+
+    name: str
+    refined: str                     # the refined engine's key
+    changes: dict                    # quantity -> |q - q_refined| (nan where absent)
+    seconds: float
+    status: Status
+
+    def as_dict(self) -> dict:
+        return {"case": self.name, **{f"|d {q}|": v for q, v in self.changes.items()},
+                "refined_status": self.status.value, "refined_seconds": self.seconds, "refined": self.refined}
+
+
+@dataclass(frozen=True)
+class Certificate:
+    engine: dict                     # name, version, key
+    cases: tuple[CaseReport, ...]
+    convergence: tuple[Convergence, ...]
+    seconds: float
+    reference: str                   # where the reference table came from
+    results: tuple[Deployment, ...] = dataclasses.field(default=(), compare=False, repr=False)
+    references: tuple = dataclasses.field(default=(), compare=False, repr=False)
+
+    @property
+    def passed(self) -> bool:
+        return bool(self.cases) and all(c.passed for c in self.cases)
+
+    @property
+    def failures(self) -> tuple[CaseReport, ...]:
+        return tuple(c for c in self.cases if not c.passed)
+
+    def to_frame(self):
+        """The error table as a pandas DataFrame, one row per reference case."""
+        return to_frame(self.cases, index="case")
+
+    def summary(self) -> str:
+        e = self.engine
+        head = (f"engine {e['name']!r} (version {e['version']}): {'PASSED' if self.passed else 'FAILED'} "
+                f"certification, {len(self.cases) - len(self.failures)}/{len(self.cases)} reference cases pass")
+        return "\n".join([head] + [f"- {c.name}: {'; '.join(c.problems)}" for c in self.failures])
+
+
+def with_post_lock(engine, periods: float | None):
+    """The engine asked for ``periods`` post-lock-up periods (None: none)."""
+    if getattr(engine, "post_lock_periods", None) == periods:
+        return engine
+    if dataclasses.is_dataclass(engine) and "post_lock_periods" in {f.name for f in dataclasses.fields(engine)}:
+        return dataclasses.replace(engine, post_lock_periods=periods)
+    return engine              # it cannot be asked: M_R_peak is judged as missing where needed
+
+
+def _timed(engine, case: Case) -> tuple[Deployment, float]:
+    start = time.perf_counter()
+    result = safe_run(engine, case)
+    return result, time.perf_counter() - start
+
+
+def run_all(tasks: list[tuple[object, Case]], workers: int = 1) -> list[tuple[Deployment, float]]:
+    """Each (engine, case) through safe_run, timed, on ``workers`` processes."""
+    if workers <= 1 or len(tasks) <= 1:
+        return [_timed(e, c) for e, c in tasks]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(_timed, *zip(*tasks)))
+
+
+def _value(result: Deployment, q: str) -> float:
+    if q == "M_R_peak":
+        return result.post_lock.M_R_peak if result.post_lock is not None else math.nan
+    return getattr(result, q)
+
+
+def reference_result(ref) -> Deployment:
+    """A reference case as a Deployment (for the matched-history errors)."""
+    return Deployment(ref.case, "reference", ref.status, "reference table", tau_D=ref.tau_D, w_lock=ref.w_lock,
+                      theta_dot_lock=ref.theta_dot_lock, v_lock=ref.v_lock, histories=ref.histories)
+
+
+def judge(ref, result: Deployment, seconds: float) -> CaseReport:
+    """One reference case against the engine's result (the rule of this module's docstring)."""
+    fragile = bool(ref.fragile)
+    factor = FRAGILE_FACTOR if fragile else 1.0
+    problems: list[str] = []
+    checks: list[Check] = []
+    if result.status is Status.FAILED:
+        problems.append(f"failed: {result.reason}")
+    elif result.status is not ref.status:
+        problems.append(f"status {result.status.value}, the reference is {ref.status.value}")
+    if result.status is ref.status is Status.LOCKED:
+        for q in QUANTITIES:
+            r, bar, x = getattr(ref, q), getattr(ref.errors, q), _value(result, q)
+            if not math.isfinite(r):
+                continue
+            allowed = TOLERANCES[q].allowed(r, bar, factor)
+            ok = math.isfinite(x) and abs(x - r) <= allowed
+            checks.append(Check(q, x, r, bar, allowed, ok))
+            if not math.isfinite(x):
+                problems.append(f"{q}: the engine gives none" + (" (was it asked for the post-lock window?)"
+                                                                 if q == "M_R_peak" else ""))
+            elif not ok:
+                problems.append(f"{q} = {x:.6g} differs from the reference {r:.6g} by {x - r:+.3g}, "
+                                f"more than the {allowed:.3g} allowed")
+    hist = None
+    if result.histories is not None and ref.histories is not None:
+        hist = pair_errors(result, reference_result(ref))
+    return CaseReport(ref.name, ref.case, fragile, ref.status, result.status, result.reason, tuple(checks), hist,
+                      seconds, tuple(problems))
+
+
+def load_reference():
+    """The project's reference table (compare/reference.py)."""
+    try:
+        from .reference import load
+    except ImportError:
+        raise ParameterError("this version of boomdeploy has no reference table (compare/reference.py)") from None
+    return tuple(load())
+
+
+def certify(engine, *, reference=None, cases: list[str] | None = None, workers: int | None = None,
+            convergence: int | None = None, progress=None) -> Certificate:
+    """Certify ``engine`` on the reference cases (all, or those named in ``cases``).
+
+    reference: a sequence of reference cases (default: the project's table); workers: processes
+    (default: all cores); convergence: how many cases to rerun on ``engine.refined()`` (default
+    CONVERGENCE_CASES; 0: none; engines without ``refined`` have none); progress: a callable
+    given one line per stage."""
+    start = time.perf_counter()
+    refs = tuple(reference) if reference is not None else load_reference()
+    where = "given by the caller" if reference is not None else "boomdeploy.compare.reference"
+    if cases is not None:
+        known = {r.name: r for r in refs}
+        unknown = [c for c in cases if c not in known]
+        if unknown:
+            raise ParameterError(f"unknown reference case(s) {unknown}; known: {', '.join(known)}")
+        refs = tuple(known[c] for c in cases)
+    if not refs:
+        raise ParameterError("no reference cases to certify on")
+    workers = (os.cpu_count() or 1) if workers is None else int(workers)
+    if workers < 1:
+        raise ParameterError(f"workers must be >= 1, got {workers}")
+    say = progress or (lambda line: None)
+    say(f"certifying {engine.name} on {len(refs)} reference cases ({workers} workers)")
+    runs = run_all([(with_post_lock(engine, r.post_lock_periods), r.case) for r in refs], workers)
+    reports = tuple(judge(r, res, s) for r, (res, s) in zip(refs, runs))
+    conv: tuple[Convergence, ...] = ()
+    n_conv = CONVERGENCE_CASES if convergence is None else int(convergence)
+    if n_conv > 0 and hasattr(engine, "refined"):
+        picks = [i for i, r in enumerate(refs) if not r.fragile and r.status is Status.LOCKED][:n_conv]
+        finer = engine.refined()
+        say(f"convergence: {len(picks)} cases on {finer.key}")
+        fine = run_all([(with_post_lock(finer, refs[i].post_lock_periods), refs[i].case) for i in picks], workers)
+        conv = tuple(Convergence(refs[i].name, finer.key, {q: abs(_value(runs[i][0], q) - _value(f, q))
+                                                          for q in QUANTITIES}, s, f.status)
+                     for i, (f, s) in zip(picks, fine))
+    return Certificate(describe(engine), reports, conv, time.perf_counter() - start, where,
+                       results=tuple(r for r, _ in runs), references=refs)
+
+
+__all__ = ["certify", "Certificate", "CaseReport", "Check", "Convergence", "Tolerance", "TOLERANCES",
+           "FRAGILE_FACTOR", "judge", "load_reference"]
