@@ -23,7 +23,7 @@ The rules (each one a line of docs/schema.md):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -186,12 +186,15 @@ def _post_lock(result: Deployment) -> list[Violation]:
 
 
 def checked(engine_name: str, case: Case, result, post_lock_periods: float | None = None) -> Deployment:
-    """``result`` when it keeps the schema, else a FAILED result that names the engine and the fields.
+    """``result`` when it keeps the schema (its ``model`` set to the engine's name), else a FAILED
+    result that names the engine and the fields.
 
     The invalid result's parts are dropped (they are what broke the rules), its reason is kept
     in the message; the engine's info is kept when it is a dict."""
     found = violations(result, case, post_lock_periods)
     if not found:
+        if result.model != engine_name:     # tables name the engine as the caller named it
+            return replace(result, model=engine_name, info={**result.info, "engine_model": result.model})
         return result
     shown = "; ".join(str(v) for v in found[:4]) + (f"; and {len(found) - 4} more" if len(found) > 4 else "")
     info = {"violations": [{"field": v.field, "message": v.message} for v in found]}

@@ -1,0 +1,110 @@
+"""Plug-ins: module:callable words, the boomdeploy.engines entry-point group, options in the cache
+key by themselves, post_lock_periods reaching every engine, engine versions in the tables."""
+import csv
+import json
+from importlib import metadata
+
+import pytest
+
+from boomdeploy import Case, ParameterError, Status
+from boomdeploy.cli import main
+from boomdeploy.compare import Adapter, get_engine
+from boomdeploy.compare import plugins
+
+MODULE = '''
+"""A third-party engine: the exact undamped rigid pendulum, theta = (pi/2)(1 - cos(omega tau))."""
+import math
+
+import numpy as np
+
+from boomdeploy import Deployment, Histories, PostLock, Status
+
+__version__ = "2.5"
+
+
+def deploy(case, omega=1.0, post_lock_periods=None):
+    tau_D = math.pi / (2 * omega)
+    tau = np.linspace(0, tau_D, 200)
+    z = np.zeros_like(tau)
+    pl = None
+    if post_lock_periods is not None:
+        t = np.linspace(tau_D, tau_D + 2 * math.pi * post_lock_periods, 50)
+        pl = PostLock(tau=t, M_R=np.ones_like(t), M_R_peak=1.0, window=2 * math.pi * post_lock_periods)
+    return Deployment(case, "pendulum", Status.LOCKED, "closed form", tau_D=tau_D, w_lock=0.0,
+                      theta_dot_lock=omega * math.pi / 2, v_lock=0.0, post_lock=pl,
+                      histories=Histories(tau, (math.pi / 2) * (1 - np.cos(omega * tau)), z, z))
+
+
+def no_post_lock(case):
+    return deploy(case)
+'''
+
+
+@pytest.fixture
+def third_party(tmp_path, monkeypatch):
+    """An empty folder with one module in it, as a new user has: the working directory."""
+    (tmp_path / "pendmod.py").write_text(MODULE)
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    yield tmp_path
+
+
+def test_module_callable_words_with_options_and_post_lock(third_party):
+    e = get_engine("pendmod:deploy:omega=2", post_lock_periods=1.5)
+    assert e.name == "pendmod:deploy" and e.options == {"omega": 2} and e.version.startswith("2.5+src")
+    r = e(Case(0.1))
+    assert r.tau_D == pytest.approx(3.141592653589793 / 4) and r.post_lock.window == pytest.approx(3 * 3.14159, 1e-4)
+    key = json.loads(e.key)
+    assert key["options"] == {"omega": 2, "post_lock_periods": 1.5} and key["engine"] == "pendmod:deploy"
+    assert get_engine("pendmod:deploy:omega=3").key != get_engine("pendmod:deploy:omega=2").key
+
+
+def test_plug_in_mistakes_are_named_before_anything_runs(third_party):
+    for word, name in (("pendmod:nothing", "no 'nothing'"), ("nomodule:deploy", "cannot import module 'nomodule'"),
+                       ("pendmod:deploy:speed=2", "speed"), ("pendmod:deploy:omega", "name=value"),
+                       ("unknownname", "unknown model 'unknownname'")):
+        with pytest.raises(ParameterError, match=name):
+            get_engine(word)
+    with pytest.raises(ParameterError, match="post_lock_periods"):
+        get_engine("pendmod:no_post_lock", post_lock_periods=1)
+
+
+def test_the_cli_runs_a_plug_in_from_the_working_folder(third_party, capsys):
+    assert main(["run", "--model", "pendmod:deploy:omega=1", "--k", "0.1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "locked" and out["engine"]["version"].startswith("2.5")
+    assert main(["compare", "--k", "0.1", "--models", "rigid,pendmod:deploy", "--out", "t.csv"]) == 0
+    text = (third_party / "t.csv").read_text()
+    assert "pendmod:deploy" in text and '"version": "2.5+src' in text        # engine and version in the table
+    rows = list(csv.DictReader(line for line in text.splitlines() if not line.startswith("#")))
+    assert rows[0]["model"] == "pendmod:deploy" and abs(float(rows[0]["d_tau_D"])) < 1e-9   # exact vs rigid
+
+
+def test_entry_point_group(monkeypatch, third_party):
+    ep = metadata.EntryPoint(name="pend", value="pendmod:deploy", group=plugins.GROUP)
+    monkeypatch.setattr(plugins.metadata, "entry_points", lambda group: [ep] if group == plugins.GROUP else [])
+    e = get_engine("pend:omega=1", post_lock_periods=2)
+    assert e.name == "pend" and e(Case(0.1)).status is Status.LOCKED
+    assert get_engine("f4").name == "f4"                  # built-in names win
+
+
+def test_adapter_from_function_and_engine_objects(third_party):
+    import pendmod
+
+    a = Adapter.from_function(pendmod.deploy, omega=2.0)
+    assert a.name == "pendmod:deploy" and a(Case(0.1)).tau_D == pytest.approx(3.141592653589793 / 4)
+    with pytest.raises(ParameterError, match="does not take"):
+        Adapter.from_function(pendmod.deploy, gamma=1)
+    mj = plugins.as_engine(get_engine("rigid"), post_lock_periods=1.0)
+    assert mj.post_lock_periods == 1.0
+    with pytest.raises(ParameterError, match="no option"):
+        plugins.as_engine(get_engine("rigid"), n_el=3)
+
+
+def test_sweep_rows_carry_the_engine_version(third_party):
+    from boomdeploy.compare import sweep
+
+    res = sweep([get_engine("pendmod:deploy")], [Case(0.1)], workers=1, progress=False)
+    assert res.rows[0]["engine_version"].startswith("2.5+src")
+    frame = res.to_frame()
+    assert list(frame["model"]) == ["pendmod:deploy"] and frame["tau_D"].iloc[0] == pytest.approx(1.5707963)
