@@ -152,7 +152,10 @@ def with_post_lock(engine, periods: float | None):
     if getattr(engine, "post_lock_periods", None) == periods:
         return engine
     if dataclasses.is_dataclass(engine) and "post_lock_periods" in {f.name for f in dataclasses.fields(engine)}:
-        return dataclasses.replace(engine, post_lock_periods=periods)
+        try:
+            return dataclasses.replace(engine, post_lock_periods=periods)
+        except ParameterError:   # a function without a post_lock_periods parameter
+            pass
     return engine              # it cannot be asked: M_R_peak is judged as missing where needed
 
 

@@ -18,7 +18,8 @@ MuJoCo's time *is* tau; lengths are over L, moments over EI/L):
 - the hub: fixed (m_R = inf), or a body of the half hub mass on a slide joint along y (the half
   model's hub is guided in y and does not rotate);
 - RK4 with a fixed step dt (default: 1e-4, or less where the chain's highest frequency needs it,
-  dt omega_max <= 1, well inside RK4's stability limit 2.83).
+  dt omega_max <= STABILITY = 0.5; omega_max is the chain's top frequency linearised at rest, and
+  the moving chain was found unstable at dt omega_max = 0.82 although RK4's linear limit is 2.83).
 
 Why the segment chain and not MuJoCo's 1-D flex with elasticity: the chain is core MuJoCo
 (hinges, passive stiffness) with a known discretisation (the midpoint rule above, error
@@ -42,6 +43,7 @@ from __future__ import annotations
 
 import math
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -51,7 +53,8 @@ from ..result import (Deployment, Failure, Histories, PostLock, RunFailure, Stat
                       fragile_passage)
 
 DT_MAX = 1e-4          # default step cap [tau]: agreed with Exudyn to 3e-4 in tau_D at N = 20 (issue 12)
-STABILITY = 1.0        # dt * omega_max at most this (RK4 is stable to 2.83 on the imaginary axis)
+STABILITY = 0.5        # dt * omega_max at most this: measured, N = 32 (k = 1, zeta = 0.05) blew up at 0.82
+                       # and ran at 0.57, far below RK4's linear limit 2.83 (omega_max is linearised at rest)
 LOCK_RESOLUTION = 1e-6  # theta' at a crossing below which the crossing time is set by round-off
 POST_LOCK_STABILITY = 0.25  # post-lock-up step: dt omega_max at most this, or the deployment's dt
 TAU_LIMIT_FLOOR = 10.0  # no-lock-up limit at least this (as the Exudyn model: models/accuracy.py)
@@ -256,7 +259,7 @@ def deploy_phase(ch: Chain, tau_max: float, dtau_out: float, deadline: float):
         idx = np.arange(done + 1, done + end + 1)
         samples += list(states[:end][idx % every == 0])
         hist = _histories(ch, S, samples)
-        _check(ch, f"before tau = {states[end - 1, 0] if end else state[0]:.6g}", hist)
+        _check(ch, f"in the steps from tau = {state[0]:.6g}", hist)
         if bad.any() and (not crossed.size or np.flatnonzero(bad)[0] < crossed[0]) \
                 or np.max(np.abs(hist.w)) > BLOW_UP:
             raise RunFailure(Failure.BLOW_UP, f"the motion blew up (|w/L| > {BLOW_UP:g} or not finite) before "
@@ -342,10 +345,26 @@ def post_lock_phase(case: Case, n: int, dt: float, deployed: Chain, lock: np.nda
                     info={"omega_1": omega_1, "latch_energy_lost": lost})
 
 
+@contextmanager
+def _captured_warnings():
+    """MuJoCo's warning texts while the engine runs, instead of its default handler (which prints
+    them and appends them to MUJOCO_LOG.TXT in the working folder); the counters in data.warning
+    are what decides a failure."""
+    import mujoco
+
+    said: list[str] = []
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(said.append)
+    try:
+        yield said
+    finally:
+        mujoco.set_mju_user_warning(previous)
+
+
 @dataclass(frozen=True)
 class MujocoEngine:
     """The half model on MuJoCo: ``n`` elastic hinges (n + 1 segments), RK4 step ``dt`` (None:
-    min(1e-4, 1/omega_max)), no lock-up by ``tau_max`` is NO_LOCKUP (None: the project's
+    min(1e-4, STABILITY / omega_max)), no lock-up by ``tau_max`` is NO_LOCKUP (None: the project's
     convention, Case.tau_limit(TAU_LIMIT_FLOOR)), histories every ``dtau_out``."""
 
     n: int = 20
@@ -415,11 +434,13 @@ class MujocoEngine:
         start = time.perf_counter()
         deadline = start + self.wall_limit
         info = {"n": self.n, "integrator": "RK4"}
-        try:
-            fields = self._run(case, info, deadline)
-        except RunFailure as err:
-            fields = {"status": Status.FAILED, "reason": err.reason, "failure": err.failure,
-                      "histories": err.histories}
+        with _captured_warnings() as said:
+            try:
+                fields = self._run(case, info, deadline)
+            except RunFailure as err:
+                reason = err.reason + (f" (MuJoCo: {said[-1].strip()})" if said else "")
+                fields = {"status": Status.FAILED, "reason": reason, "failure": err.failure,
+                          "histories": err.histories}
         info["wall_time_s"] = time.perf_counter() - start
         return Deployment(case=case, model=self.name, info=info, **fields)
 

@@ -1,0 +1,93 @@
+"""Certification (compare/certify.py, `boomdeploy certify`, boomdeploy.testing.check_engine) on a
+small stand-in reference table made from two Exudyn resolutions (tests/standin_reference.py)."""
+import math
+import sys
+from pathlib import Path
+
+import pytest
+
+from boomdeploy import Case, Status
+from boomdeploy.cli import main
+from boomdeploy.compare import Adapter, get_engine
+from boomdeploy.compare import certify as C
+from boomdeploy.compare.certify_report import write_report
+from boomdeploy.testing import check_engine
+
+sys.path.insert(0, str(Path(__file__).parent))
+from standin_reference import make  # noqa: E402
+
+pytest.importorskip("mujoco")
+
+
+@pytest.fixture(scope="module")
+def reference():
+    return (make("free-damped", Case(1.0, m_R=2.0, zeta=0.05)),
+            make("fixed-damped", Case(0.3, zeta=0.02)),
+            make("near-miss", Case(0.3, zeta=0.02), periods=None, fragile=True))
+
+
+def nan_engine(case):
+    from test_schema import exact_rigid
+
+    import dataclasses
+
+    return dataclasses.replace(exact_rigid(case), w_lock=math.nan)
+
+
+def test_mujoco_passes_against_the_exudyn_model(reference, tmp_path):
+    """Agreement between models: the MuJoCo chain at N = 16 inside the Exudyn stand-in's bars."""
+    cert = C.certify(get_engine("mujoco:n=16"), reference=reference[:1], workers=1, convergence=1)
+    assert cert.passed, cert.summary()
+    (case,) = cert.cases
+    assert {c.quantity for c in case.checks} == {"tau_D", "w_lock", "theta_dot_lock", "v_lock", "M_R_peak"}
+    assert all(abs(c.error) <= c.allowed for c in case.checks) and case.seconds > 0
+    (conv,) = cert.convergence
+    assert conv.changes["tau_D"] < 1e-3 and '"n": 32' in conv.refined      # its own N -> 2N change
+    report = write_report(cert, tmp_path / "rep", plots=True)
+    text = report.read_text()
+    assert "PASSED" in text and "mujoco" in text and "+mujoco" in text          # engine name and version
+    assert (tmp_path / "rep" / "report.html").read_text().count("<table>") >= 3
+    assert (tmp_path / "rep" / "figures" / "free-damped.png").stat().st_size > 1000
+    assert "free-damped" in (tmp_path / "rep" / "errors.csv").read_text()
+
+
+def test_a_reduced_level_fails_where_the_boom_is_flexible_and_says_where(reference):
+    cert = C.certify(get_engine("rigid"), reference=reference, workers=1)
+    assert not cert.passed
+    bad = {c.name: c for c in cert.failures}
+    assert "w_lock" in " ".join(bad["fixed-damped"].problems)      # a rigid boom has no tip deflection
+    frame = cert.to_frame()
+    assert list(frame.index) == [r.name for r in reference] and bool(frame.loc["near-miss", "fragile"])
+    near = next(c for c in cert.cases if c.name == "near-miss")
+    fixed = next(c for c in cert.cases if c.name == "fixed-damped")
+    tau = lambda c: next(ch for ch in c.checks if ch.quantity == "tau_D")  # noqa: E731
+    assert tau(near).allowed == pytest.approx(C.FRAGILE_FACTOR * tau(fixed).allowed)   # same case, marked fragile
+    assert not any(ch.quantity == "M_R_peak" for ch in near.checks)   # the reference has no post-lock window there
+
+
+def test_a_broken_engine_gets_a_report_naming_what_is_wrong(reference, tmp_path):
+    with pytest.raises(AssertionError) as err:
+        check_engine(Adapter("broken", nan_engine, "0"), reference=reference[1:2], out=tmp_path / "b")
+    assert "fixed-damped" in str(err.value) and "w_lock: must be a finite number" in str(err.value)
+    text = (tmp_path / "b" / "report.md").read_text()
+    assert "FAIL" in text and "engine 'broken' broke the result schema" in text
+
+
+def test_the_cli_exit_status_is_the_verdict(reference, tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(C, "load_reference", lambda: reference)
+    assert main(["certify", "mujoco:n=16", "--out", str(tmp_path / "ok"), "--cases", "free-damped",
+                 "--workers", "1", "--convergence", "0", "--no-progress"]) == 0
+    assert "PASSED" in capsys.readouterr().out
+    assert main(["certify", "rigid", "--out", str(tmp_path / "no"), "--workers", "1", "--no-plots",
+                 "--no-progress"]) == 1
+    assert (tmp_path / "no" / "report.html").exists()
+    assert main(["certify", "rigid", "--cases", "nope", "--no-progress"]) == 2
+    assert "unknown reference case" in capsys.readouterr().err
+
+
+def test_a_case_the_engine_does_not_lock_up_on_fails_on_its_status(reference):
+    from boomdeploy.compare.mujoco_engine import MujocoEngine
+
+    cert = C.certify(MujocoEngine(n=6, tau_max=1.0), reference=reference[:1], workers=1, convergence=0)
+    (case,) = cert.cases
+    assert case.status is Status.NO_LOCKUP and "status no-lockup, the reference is locked" in case.problems[0]
