@@ -18,8 +18,11 @@ MuJoCo's time *is* tau; lengths are over L, moments over EI/L):
 - the hub: fixed (m_R = inf), or a body of the half hub mass on a slide joint along y (the half
   model's hub is guided in y and does not rotate);
 - RK4 with a fixed step dt (default: 1e-4, or less where the chain's highest frequency needs it,
-  dt omega_max <= STABILITY = 0.5; omega_max is the chain's top frequency linearised at rest, and
-  the moving chain was found unstable at dt omega_max = 0.82 although RK4's linear limit is 2.83).
+  dt omega_max <= STABILITY = 0.25; omega_max is the chain's top frequency linearised at rest, and
+  the moving chain was found unstable at dt omega_max = 0.5 (N = 40) although RK4's linear limit is
+  2.83).  The total energy (springs + kinetic) may only fall (the damper takes, the springs keep);
+  a growth of more than ENERGY_GROWTH is reported as FAILED, so an unstable step never passes as
+  an answer.
 
 Why the segment chain and not MuJoCo's 1-D flex with elasticity: the chain is core MuJoCo
 (hinges, passive stiffness) with a known discretisation (the midpoint rule above, error
@@ -53,8 +56,10 @@ from ..result import (Deployment, Failure, Histories, PostLock, RunFailure, Stat
                       fragile_passage)
 
 DT_MAX = 1e-4          # default step cap [tau]: agreed with Exudyn to 3e-4 in tau_D at N = 20 (issue 12)
-STABILITY = 0.5        # dt * omega_max at most this: measured, N = 32 (k = 1, zeta = 0.05) blew up at 0.82
-                       # and ran at 0.57, far below RK4's linear limit 2.83 (omega_max is linearised at rest)
+STABILITY = 0.25       # dt * omega_max at most this: measured (k = 1, zeta = 0.05, free hub), the moving chain
+                       # blew up at 0.82 (N = 32) and 0.5 (N = 40), ran at 0.57 (N = 32) and 0.26 (N = 40),
+                       # far below RK4's linear limit 2.83 (omega_max is linearised at rest; the energy check
+                       # in deploy_phase catches what this bound misses)
 LOCK_RESOLUTION = 1e-6  # theta' at a crossing below which the crossing time is set by round-off
 POST_LOCK_STABILITY = 0.25  # post-lock-up step: dt omega_max at most this, or the deployment's dt
 TAU_LIMIT_FLOOR = 10.0  # no-lock-up limit at least this (as the Exudyn model: models/accuracy.py)
@@ -98,7 +103,7 @@ def _xml(case: Case, n: int, dt: float, locked: bool) -> str:
         boom = (f'<body name="hub"><joint name="v" type="slide" axis="0 1 0"/><inertial pos="0 0 0" '
                 f'mass="{m_hub!r}" diaginertia="{m_hub!r} {m_hub!r} {m_hub!r}"/>{boom}</body>')
     return (f'<mujoco model="boomdeploy half model"><compiler angle="radian"/>'
-            f'<option timestep="{dt!r}" integrator="RK4" gravity="0 0 0"><flag contact="disable"/></option>'
+            f'<option timestep="{dt!r}" integrator="RK4" gravity="0 0 0"><flag contact="disable" energy="enable"/></option>'
             f'<worldbody>{boom}</worldbody></mujoco>')
 
 
@@ -229,6 +234,24 @@ def _step_to(ch: Chain, S: _States, start: np.ndarray, h: float) -> float:
     return float(ch.data.qpos[ch.qpos_index("theta")]) - math.pi / 2
 
 
+def energy(ch: Chain, S: "_States", states: np.ndarray) -> np.ndarray:
+    """Kinetic plus spring energy of each state (MuJoCo's own, with the energy flag on).  The
+    joint damping only dissipates and the springs are conservative, so this never grows on a
+    true trajectory: growth is an unstable step (an RK4 instability grows exponentially)."""
+    import mujoco
+
+    scratch = mujoco.MjData(ch.model)
+    out = np.empty(len(states))
+    for i, x in enumerate(states):
+        mujoco.mj_setState(ch.model, scratch, x, S.spec)
+        mujoco.mj_forward(ch.model, scratch)
+        out[i] = scratch.energy[0] + scratch.energy[1]
+    return out
+
+
+ENERGY_GROWTH = 1e-6   # relative growth of the energy that counts as an unstable step
+
+
 def _check(ch: Chain, where: str, hist=None) -> None:
     found = ch.warnings()
     if found:
@@ -249,6 +272,7 @@ def deploy_phase(ch: Chain, tau_max: float, dtau_out: float, deadline: float):
     i_theta = ch.qpos_index("theta")
     state = S.get()
     samples = [state]
+    e0 = float(energy(ch, S, state[None])[0])
     n_steps, done = int(math.ceil(tau_max / dt)), 0
     while done < n_steps:
         states = S.roll(state, min(CHUNK, n_steps - done))
@@ -257,8 +281,14 @@ def deploy_phase(ch: Chain, tau_max: float, dtau_out: float, deadline: float):
         crossed = np.flatnonzero(theta >= math.pi / 2)
         end = min(crossed[0] if crossed.size else len(states), np.flatnonzero(bad)[0] if bad.any() else len(states))
         idx = np.arange(done + 1, done + end + 1)
-        samples += list(states[:end][idx % every == 0])
+        new = states[:end][idx % every == 0]
+        samples += list(new)
         hist = _histories(ch, S, samples)
+        grown = np.flatnonzero(energy(ch, S, new) > e0 * (1 + ENERGY_GROWTH)) if len(new) else []
+        if len(grown):
+            raise RunFailure(Failure.BLOW_UP, f"the energy grew by more than {ENERGY_GROWTH:g} of its start at tau = "
+                                              f"{new[grown[0], 0]:.6g} (the springs keep it and the damper only takes "
+                                              "it): the RK4 step dt is unstable for this chain, take a smaller dt", hist)
         _check(ch, f"in the steps from tau = {state[0]:.6g}", hist)
         if bad.any() and (not crossed.size or np.flatnonzero(bad)[0] < crossed[0]) \
                 or np.max(np.abs(hist.w)) > BLOW_UP:
@@ -328,13 +358,14 @@ def post_lock_phase(case: Case, n: int, dt: float, deployed: Chain, lock: np.nda
     steps = int(math.ceil(window / max(dt, POST_LOCK_STABILITY / float(omega[-1]))))
     ch.model.opt.timestep = window / steps
     state = S.get()
+    e0 = float(energy(ch, S, state[None])[0])
     parts = [root_moment(ch, state[S.qpos])]
     done = 0
     while done < steps:
         states = S.roll(state, min(10 * CHUNK, steps - done))
         _check(ch, "after lock-up")
-        if not np.all(np.isfinite(states)):
-            raise RunFailure(Failure.BLOW_UP, "post-lock-up motion is not finite")
+        if not np.all(np.isfinite(states)) or np.any(energy(ch, S, states[::50]) > e0 * (1 + ENERGY_GROWTH)):
+            raise RunFailure(Failure.BLOW_UP, "post-lock-up motion is not finite or its energy grew (unstable step)")
         parts.append(root_moment(ch, states[:, S.qpos]))
         state, done = states[-1], done + len(states)
         if time.perf_counter() > deadline:

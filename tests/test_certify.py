@@ -35,14 +35,14 @@ def nan_engine(case):
 
 
 def test_mujoco_passes_against_the_exudyn_model(reference, tmp_path):
-    """Agreement between models: the MuJoCo chain at N = 16 inside the Exudyn stand-in's bars."""
-    cert = C.certify(get_engine("mujoco:n=16"), reference=reference[:1], workers=1, convergence=1)
+    """Agreement between models: the MuJoCo chain at N = 12 inside the Exudyn stand-in's bars."""
+    cert = C.certify(get_engine("mujoco:n=12"), reference=reference[:1], workers=1, convergence=1)
     assert cert.passed, cert.summary()
     (case,) = cert.cases
     assert {c.quantity for c in case.checks} == {"tau_D", "w_lock", "theta_dot_lock", "v_lock", "M_R_peak"}
     assert all(abs(c.error) <= c.allowed for c in case.checks) and case.seconds > 0
     (conv,) = cert.convergence
-    assert conv.changes["tau_D"] < 1e-3 and '"n": 32' in conv.refined      # its own N -> 2N change
+    assert conv.changes["tau_D"] < 1e-3 and '"n": 24' in conv.refined      # its own N -> 2N change
     report = write_report(cert, tmp_path / "rep", plots=True)
     text = report.read_text()
     assert "PASSED" in text and "mujoco" in text and "+mujoco" in text          # engine name and version
@@ -75,7 +75,7 @@ def test_a_broken_engine_gets_a_report_naming_what_is_wrong(reference, tmp_path)
 
 def test_the_cli_exit_status_is_the_verdict(reference, tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(C, "load_reference", lambda: reference)
-    assert main(["certify", "mujoco:n=16", "--out", str(tmp_path / "ok"), "--cases", "free-damped",
+    assert main(["certify", "mujoco:n=12", "--out", str(tmp_path / "ok"), "--cases", "free-damped",
                  "--workers", "1", "--convergence", "0", "--no-progress"]) == 0
     assert "PASSED" in capsys.readouterr().out
     assert main(["certify", "rigid", "--out", str(tmp_path / "no"), "--workers", "1", "--no-plots",

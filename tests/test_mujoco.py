@@ -38,20 +38,20 @@ def exudyn_fine():
 @pytest.mark.parametrize("case", [FREE, FIXED], ids=["free hub", "fixed hub"])
 def test_converges_at_second_order_to_the_exudyn_model(case, exudyn_fine):
     ref = exudyn_fine[case]
-    runs = {n: MujocoEngine(n=n, post_lock_periods=1)(case) for n in (6, 12, 24)}
+    runs = {n: MujocoEngine(n=n, post_lock_periods=1)(case) for n in (5, 10, 20)}
     for r in runs.values():
         assert r.status is Status.LOCKED and violations(r, case, 1) == ()
     tau = {n: r.tau_D for n, r in runs.items()}
-    ratio = (tau[6] - tau[12]) / (tau[12] - tau[24])
+    ratio = (tau[5] - tau[10]) / (tau[10] - tau[20])
     assert 3.0 < ratio < 5.0                                   # self-convergence ~1/N^2 (ratio 4)
-    richardson = tau[24] + (tau[24] - tau[12]) / 3
+    richardson = tau[20] + (tau[20] - tau[10]) / 3
     assert abs(richardson - ref.tau_D) < 3e-4                   # Exudyn at n_el = 32 is good to ~1e-4
-    assert abs(runs[24].w_lock - ref.w_lock) < 1e-3 and abs(runs[24].v_lock - ref.v_lock) < 1e-3
+    assert abs(runs[20].w_lock - ref.w_lock) < 1e-3 and abs(runs[20].v_lock - ref.v_lock) < 1e-3
     # the root moment after lock-up: same sign and size as the Exudyn model's
-    assert runs[24].post_lock.M_R_peak == pytest.approx(ref.post_lock.M_R_peak, rel=0.02)
+    assert runs[20].post_lock.M_R_peak == pytest.approx(ref.post_lock.M_R_peak, rel=0.02)
     j = len(ref.post_lock.tau) // 8
-    i = np.searchsorted(runs[24].post_lock.tau, ref.post_lock.tau[j])
-    assert np.sign(runs[24].post_lock.M_R[i]) == np.sign(ref.post_lock.M_R[j])
+    i = np.searchsorted(runs[20].post_lock.tau, ref.post_lock.tau[j])
+    assert np.sign(runs[20].post_lock.M_R[i]) == np.sign(ref.post_lock.M_R[j])
 
 
 def test_latch_stops_the_root_and_keeps_the_hub_momentum():
@@ -72,6 +72,13 @@ def test_mujocos_silent_reset_is_a_failure():
     with pytest.raises(RunFailure) as err:
         deploy_phase(ch, 1.0, 2e-3, math.inf)
     assert err.value.failure is Failure.SOLVER and "mjWARN" in err.value.reason
+
+
+def test_an_unstable_step_breaks_energy_conservation_and_fails():
+    """Springs keep energy, the damper only takes it: MuJoCo's energy may only fall.  At N = 40,
+    dt omega_max = 0.5 is inside RK4's linear limit but the moving chain goes unstable."""
+    r = MujocoEngine(n=40, dt=3.9e-5, tau_max=0.2)(FREE)
+    assert r.status is Status.FAILED and r.failure is Failure.BLOW_UP and "energy grew" in r.reason
 
 
 def test_a_step_beyond_rk4_stability_is_refused_and_no_lock_up_is_reported():
