@@ -241,4 +241,4 @@ def safe_run(engine: Engine, case: Case) -> Deployment:
     except Exception as exc:  # a broken engine is a recorded failure, not the end of a sweep
         return Deployment(case, engine.name, Status.FAILED, f"engine {engine.name!r} raised "
                           f"{type(exc).__name__}: {exc}", failure=Failure.EXCEPTION)
-    return checked(engine.name, case, result, getattr(engine, "post_lock_periods", None))
+    return checked(engine.name, case, result)

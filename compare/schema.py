@@ -1,7 +1,7 @@
 """The result schema as code: what every engine's Deployment must satisfy (docs/schema.md).
 
-``violations(result, case, post_lock_periods)`` lists every rule a result breaks, as typed
-records naming the field; ``checked(engine_name, case, result, post_lock_periods)`` is what
+``violations(result, case)`` lists every rule a result breaks, as typed records naming the
+field; ``checked(engine_name, case, result)`` is what
 compare and sweep run on each engine's result: a result that breaks the schema becomes a FAILED
 result (Failure.INVALID_RESULT) whose reason names the engine and the first broken fields, so a
 bad result never travels on to fail deep inside the matching or a table.
@@ -15,8 +15,8 @@ The rules (each one a line of docs/schema.md):
   (from rest); on lock-up the last sample is the lock-up instant (tau = tau_D, theta = pi/2,
   v = v_lock, w = w_lock) and no earlier sample has theta above pi/2 (tau_D is the first
   passage); a fixed hub (m_R = inf) has v = 0 throughout;
-- post_lock only on lock-up, and present there when the caller asked for it: tau from tau_D over
-  the window, finite, M_R_peak >= max |M_R| of the samples (an engine may locate the peak between
+- post_lock only on lock-up (an engine without a post-lock-up phase may leave it out when asked;
+  certification then judges M_R_peak as missing): tau from tau_D over the window, finite, M_R_peak >= max |M_R| of the samples (an engine may locate the peak between
   samples) and within the window's sampling of it;
 - errors: None or Errors with every value nan or >= 0; warnings: a tuple of Caveat.
 """
@@ -49,7 +49,7 @@ class Violation:
         return f"{self.field}: {self.message}"
 
 
-def violations(result, case: Case, post_lock_periods: float | None = None) -> tuple[Violation, ...]:
+def violations(result, case: Case) -> tuple[Violation, ...]:
     """Every schema rule ``result`` breaks for ``case`` (empty: a valid result)."""
     if not isinstance(result, Deployment):
         return (Violation("result", f"is {_what(result)}, not a boomdeploy.Deployment"),)
@@ -85,8 +85,6 @@ def violations(result, case: Case, post_lock_periods: float | None = None) -> tu
         out += _histories(result, case, locked)
     if result.post_lock is not None:
         out += _post_lock(result)
-    elif locked and post_lock_periods is not None:
-        bad("post_lock", f"missing: the engine was asked for {post_lock_periods:g} post-lock-up periods")
     if result.errors is not None:
         if not isinstance(result.errors, Errors):
             bad("errors", f"is {_what(result.errors)}, not a boomdeploy.Errors")
@@ -185,13 +183,13 @@ def _post_lock(result: Deployment) -> list[Violation]:
     return out
 
 
-def checked(engine_name: str, case: Case, result, post_lock_periods: float | None = None) -> Deployment:
+def checked(engine_name: str, case: Case, result) -> Deployment:
     """``result`` when it keeps the schema (its ``model`` set to the engine's name), else a FAILED
     result that names the engine and the fields.
 
     The invalid result's parts are dropped (they are what broke the rules), its reason is kept
     in the message; the engine's info is kept when it is a dict."""
-    found = violations(result, case, post_lock_periods)
+    found = violations(result, case)
     if not found:
         if result.model != engine_name:     # tables name the engine as the caller named it
             return replace(result, model=engine_name, info={**result.info, "engine_model": result.model})

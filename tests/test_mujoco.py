@@ -40,7 +40,7 @@ def test_converges_at_second_order_to_the_exudyn_model(case, exudyn_fine):
     ref = exudyn_fine[case]
     runs = {n: MujocoEngine(n=n, post_lock_periods=1)(case) for n in (5, 10, 20)}
     for r in runs.values():
-        assert r.status is Status.LOCKED and violations(r, case, 1) == ()
+        assert r.status is Status.LOCKED and violations(r, case) == ()
     tau = {n: r.tau_D for n, r in runs.items()}
     ratio = (tau[5] - tau[10]) / (tau[10] - tau[20])
     assert 3.0 < ratio < 5.0                                   # self-convergence ~1/N^2 (ratio 4)

@@ -80,14 +80,14 @@ def test_compare_and_sweep_go_on_past_a_broken_engine():
 @pytest.mark.parametrize("case", [Case(0.3), Case(1.0, m_R=2.0, zeta=0.05)], ids=["fixed", "free"])
 def test_every_built_in_engine_keeps_the_schema(word, case):
     r = get_engine(word, post_lock_periods=1)(case)
-    assert r.status is Status.LOCKED and violations(r, case, 1) == ()
+    assert r.status is Status.LOCKED and violations(r, case) == ()
 
 
 def test_the_rules_that_guard_the_lock_up_instant():
     case = Case(0.1)
     good = exact_rigid(case)
     assert violations(good, case) == ()
-    fields = lambda r, p=None: {v.field for v in violations(r, case, p)}  # noqa: E731
+    fields = lambda r: {v.field for v in violations(r, case)}  # noqa: E731
     assert "histories.tau" in fields(dataclasses.replace(good, tau_D=1.5))             # history ends elsewhere
     assert "case" in fields(dataclasses.replace(good, case=Case(0.2)))
     h = good.histories
@@ -95,7 +95,6 @@ def test_the_rules_that_guard_the_lock_up_instant():
     early = h.theta.copy()
     early[100] = math.pi / 2 + 0.1
     assert "tau_D" in fields(dataclasses.replace(good, histories=Histories(h.tau, early, h.v, h.w)))
-    assert "post_lock" in fields(good, 2.0)                                         # asked for, not given
     tau = np.linspace(good.tau_D, good.tau_D + 3, 50)
     pl = PostLock(tau=tau, M_R=np.sin(tau), M_R_peak=0.5, window=3.0)
     assert "post_lock.M_R_peak" in fields(dataclasses.replace(good, post_lock=pl))   # below the sampled max

@@ -1,0 +1,68 @@
+"""docs/engines.md runs as written: its blocks in order, in an empty folder.
+
+```python file=NAME``` blocks are written to NAME, ```python``` blocks are executed (one namespace
+for the page), ```console``` lines `$ boomdeploy ...` run through the CLI and must end with the
+exit status their `# exit status N` comment states.  Certification reads one reference case here
+(the project's first damped non-fragile one, or the tests' stand-in until the table exists) and
+skips the convergence rerun, so the page's commands cost seconds, not minutes."""
+import re
+import shlex
+import sys
+from pathlib import Path
+
+import pytest
+
+from boomdeploy.cli import main
+from boomdeploy.compare import certify as C
+
+pytest.importorskip("mujoco")
+pytest.importorskip("pandas")
+
+DOC = Path(__file__).resolve().parents[1] / "docs" / "engines.md"
+BLOCK = re.compile(r"```(\w+)(?: file=(\S+))?\n(.*?)```", re.S)
+
+
+def small_reference():
+    try:
+        from boomdeploy.compare.reference import load
+    except ImportError:
+        sys.path.insert(0, str(Path(__file__).parent))
+        from standin_reference import make
+
+        from boomdeploy import Case
+
+        return (make("free-damped", Case(1.0, m_R=2.0, zeta=0.05)),)
+    return tuple(r for r in load() if not r.fragile and r.case.zeta > 0)[:1]
+
+
+def test_the_tutorial_runs_as_written(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    reference = small_reference()
+    monkeypatch.setattr(C, "load_reference", lambda: reference)
+    monkeypatch.setattr(C, "CONVERGENCE_CASES", 0)       # the convergence rerun is tested in test_certify.py
+    namespace = {"__name__": "engines_doc"}
+    ran = {"python": 0, "console": 0, "file": 0}
+    try:
+        for lang, name, code in BLOCK.findall(DOC.read_text()):
+            if name:
+                (tmp_path / name).write_text(code)
+                ran["file"] += 1
+            elif lang == "python":
+                exec(compile(code, f"engines.md block {sum(ran.values())}", "exec"), namespace)
+                ran["python"] += 1
+            elif lang == "console":
+                for line in code.splitlines():
+                    if not line.startswith("$ "):
+                        continue
+                    expected = int(re.search(r"# exit status (\d+)", line).group(1))
+                    argv = shlex.split(line[2:], comments=True)
+                    assert argv[0] == "boomdeploy"
+                    assert main(argv[1:]) == expected, (line, capsys.readouterr())
+                    ran["console"] += 1
+    finally:
+        for mod in ("rigidboom", "test_my_engine"):
+            sys.modules.pop(mod, None)
+    assert ran == {"python": 4, "console": 4, "file": 2}
+    assert (tmp_path / "mujoco-report" / "report.html").exists()
+    assert "rigidboom:deploy" in (tmp_path / "errors.csv").read_text()
