@@ -64,6 +64,8 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"boomdeploy: error: {message}\n")
 
 
+ENGINE_WORDS = ("comma-separated engine words: levels, ritz[:modes=N], exudyn[:n_el=N:dtau=D], mujoco[:n=N:dt=D], installed "
+                "plug-in names, package.module:callable[:opt=val...] (docs/engines.md)")
 FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta"}
 
 
@@ -96,16 +98,14 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="print one JSON object")
 
     cmp_ = sub.add_parser("compare", help="one case on several models: the error table against the first")
-    cmp_.add_argument("--models", default="f4,linear", help="comma-separated engine words: levels, ritz[:modes=N], "
-                      "exudyn[:n_el=N:dtau=D], mujoco[:n=N], plug-ins, module:callable")
+    cmp_.add_argument("--models", default="f4,linear", help=ENGINE_WORDS)
     _add_case_arguments(cmp_)
     cmp_.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS")
     cmp_.add_argument("--out", help="also write the table to this .csv or .md file")
     _add_allow_expensive(cmp_)
 
     sw = sub.add_parser("sweep", help="models over a range of one parameter; writes a CSV")
-    sw.add_argument("--models", default="f4", help="comma-separated engine words: levels, ritz[:modes=N], "
-                    "exudyn[:n_el=N:dtau=D], mujoco[:n=N], plug-ins, module:callable")
+    sw.add_argument("--models", default="f4", help=ENGINE_WORDS)
     sw.add_argument("--param", choices=("k", "m_T", "m_R", "zeta", "n_el"), default="k")
     grid = sw.add_mutually_exclusive_group(required=True)
     grid.add_argument("--values", help="comma-separated values of the parameter")

@@ -32,4 +32,4 @@ def stamp() -> dict:
             return None
 
     return {"boomdeploy": version("boomdeploy"), "source": source_hash(), "python": platform.python_version(),
-            **{name: version(name) for name in ("numpy", "scipy", "numba", "exudyn", "sympy")}}
+            **{name: version(name) for name in ("numpy", "scipy", "numba", "exudyn", "sympy", "mujoco", "pandas")}}

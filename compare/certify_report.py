@@ -31,7 +31,8 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
                               f"(reference table: {cert.reference}); wall time {cert.seconds:.1f} s, "
                               f"{sum(c.seconds for c in cert.cases) / max(1, len(cert.cases)):.2f} s per case."),
                         ("p", "Rule: |engine - reference| <= reference error bar + abs + rel |reference| per "
-                              "quantity (" + "; ".join(f"{q}: abs {t.abs:g}, rel {t.rel:g}" for q, t in TOLERANCES.items())
+                              "quantity (" + "; ".join(f"{q}: abs {t.abs:g}, rel {t.rel:g}"
+                                                       for q, t in TOLERANCES.items())
                               + f"). Fragile cases (a near first passage of pi/2 in the reference) are marked * and "
                               f"allowed {FRAGILE_FACTOR:g} times as much. A quantity the reference does not give is "
                               "not judged; a case passes when its status is the reference's and every judged "

@@ -103,7 +103,8 @@ def _xml(case: Case, n: int, dt: float, locked: bool) -> str:
         boom = (f'<body name="hub"><joint name="v" type="slide" axis="0 1 0"/><inertial pos="0 0 0" '
                 f'mass="{m_hub!r}" diaginertia="{m_hub!r} {m_hub!r} {m_hub!r}"/>{boom}</body>')
     return (f'<mujoco model="boomdeploy half model"><compiler angle="radian"/>'
-            f'<option timestep="{dt!r}" integrator="RK4" gravity="0 0 0"><flag contact="disable" energy="enable"/></option>'
+            f'<option timestep="{dt!r}" integrator="RK4" gravity="0 0 0">'
+            '<flag contact="disable" energy="enable"/></option>'
             f'<worldbody>{boom}</worldbody></mujoco>')
 
 
@@ -288,7 +289,8 @@ def deploy_phase(ch: Chain, tau_max: float, dtau_out: float, deadline: float):
         if len(grown):
             raise RunFailure(Failure.BLOW_UP, f"the energy grew by more than {ENERGY_GROWTH:g} of its start at tau = "
                                               f"{new[grown[0], 0]:.6g} (the springs keep it and the damper only takes "
-                                              "it): the RK4 step dt is unstable for this chain, take a smaller dt", hist)
+                                              "it): the RK4 step dt is unstable for this chain, take a smaller dt",
+                             hist)
         _check(ch, f"in the steps from tau = {state[0]:.6g}", hist)
         if bad.any() and (not crossed.size or np.flatnonzero(bad)[0] < crossed[0]) \
                 or np.max(np.abs(hist.w)) > BLOW_UP:

@@ -16,8 +16,9 @@ The rules (each one a line of docs/schema.md):
   v = v_lock, w = w_lock) and no earlier sample has theta above pi/2 (tau_D is the first
   passage); a fixed hub (m_R = inf) has v = 0 throughout;
 - post_lock only on lock-up (an engine without a post-lock-up phase may leave it out when asked;
-  certification then judges M_R_peak as missing): tau from tau_D over the window, finite, M_R_peak >= max |M_R| of the samples (an engine may locate the peak between
-  samples) and within the window's sampling of it;
+  certification then judges M_R_peak as missing): tau from tau_D over the window, finite,
+  M_R_peak >= max |M_R| of the samples (an engine may locate the peak between samples) and at
+  most MAX_PEAK_GAP above it;
 - errors: None or Errors with every value nan or >= 0; warnings: a tuple of Caveat.
 """
 from __future__ import annotations
@@ -149,14 +150,16 @@ def _histories(result: Deployment, case: Case, locked: bool) -> list[Violation]:
         for name, x in (("v", result.v_lock), ("w", result.w_lock)):
             last = arrays[name][-1]
             if _finite(x) and abs(last - x) > TOL_STATE * max(1.0, abs(x)) + TOL_STATE:
-                out.append(Violation(f"{name}_lock", f"= {x!r} differs from the last sample of histories.{name}, {last!r}"))
+                out.append(Violation(f"{name}_lock", f"= {x!r} differs from the last sample of "
+                                               f"histories.{name}, {last!r}"))
     return out
 
 
 def _post_lock(result: Deployment) -> list[Violation]:
     p = result.post_lock
     if result.status is not Status.LOCKED:
-        return [Violation("post_lock", f"only a locked result has a post-lock-up phase, this one is {result.status.value}")]
+        return [Violation("post_lock", "only a locked result has a post-lock-up phase, this one is "
+                          f"{result.status.value}")]
     if not isinstance(p, PostLock):
         return [Violation("post_lock", f"is {_what(p)}, not a boomdeploy.PostLock")]
     tau, M = np.asarray(p.tau, dtype=float), np.asarray(p.M_R, dtype=float)
