@@ -61,7 +61,9 @@ STABILITY = 0.25       # dt * omega_max at most this: measured (k = 1, zeta = 0.
                        # far below RK4's linear limit 2.83 (omega_max is linearised at rest; the energy check
                        # in deploy_phase catches what this bound misses)
 LOCK_RESOLUTION = 1e-6  # theta' at a crossing below which the crossing time is set by round-off
-POST_LOCK_STABILITY = 0.25  # post-lock-up step: dt omega_max at most this, or the deployment's dt
+POST_LOCK_STABILITY = 0.1   # post-lock-up step: dt omega_max at most this, or the deployment's dt where larger;
+                            # measured at k = 10, m_T = 2, N = 10: M_R_peak within 3e-7 of dt = 1e-4 (0.25: 0.4 %
+                            # off and 6 % of the energy lost to RK4 over the window)
 TAU_LIMIT_FLOOR = 10.0  # no-lock-up limit at least this (as the Exudyn model: models/accuracy.py)
 BLOW_UP = 1e3          # |w/L| beyond this: the motion blew up
 
@@ -250,7 +252,9 @@ def energy(ch: Chain, S: "_States", states: np.ndarray) -> np.ndarray:
     return out
 
 
-ENERGY_GROWTH = 1e-6   # relative growth of the energy that counts as an unstable step
+ENERGY_GROWTH = 1e-4   # relative growth of the energy that counts as an unstable step: RK4's own
+                       # fluctuation at large deflection is ~3e-5 (k = 10, post-lock), an instability
+                       # grows exponentially and passes this within a few steps
 
 
 def _check(ch: Chain, where: str, hist=None) -> None:
@@ -355,8 +359,8 @@ def post_lock_phase(case: Case, n: int, dt: float, deployed: Chain, lock: np.nda
     omega = ch.frequencies()
     omega_1 = float(omega[omega > 1e-6 * omega[-1]][0])
     window = periods * 2 * math.pi / omega_1
-    # the linear vibration needs no finer step than a quarter of the fastest mode's 1/omega (the
-    # deployment's step, where that is larger): long windows at large k would cost 10x otherwise
+    # the vibration needs no finer step than POST_LOCK_STABILITY / omega_max (the deployment's step,
+    # where that is larger): long windows at large k would cost 10x otherwise
     steps = int(math.ceil(window / max(dt, POST_LOCK_STABILITY / float(omega[-1]))))
     ch.model.opt.timestep = window / steps
     state = S.get()
