@@ -254,7 +254,9 @@ def certify(engine, *, reference=None, cases: list[str] | None = None, workers: 
     conv: tuple[Convergence, ...] = ()
     n_conv = CONVERGENCE_CASES if convergence is None else int(convergence)
     if n_conv > 0 and hasattr(engine, "refined"):
-        picks = [i for i, r in enumerate(refs) if not r.fragile and r.status is Status.LOCKED][:n_conv]
+        # the cheapest non-fragile locked cases: the refined run costs ~8x (MuJoCo: 2N hinges, dt / 4)
+        picks = sorted((i for i, r in enumerate(refs) if not r.fragile and r.status is Status.LOCKED
+                        and runs[i][0].locked), key=lambda i: runs[i][1])[:n_conv]
         finer = engine.refined()
         say(f"convergence: {len(picks)} cases on {finer.key}")
         fine = run_all([(with_post_lock(finer, refs[i].post_lock_periods), refs[i].case) for i in picks], workers)

@@ -60,8 +60,9 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
     out.append(("table", ["case"] + [QUANT_LABEL[q] for q in qs] + ["max |theta - theta_ref|"], rows))
     out.append(("h", 2, "Convergence in the engine's own discretisation"))
     if cert.convergence:
-        out.append(("p", f"The same cases on the refined engine {cert.convergence[0].refined}: the change of each "
-                         "scalar estimates the engine's own discretisation error at its setting."))
+        out.append(("p", f"The cheapest non-fragile cases again on the refined engine {cert.convergence[0].refined}: "
+                         "the change of each scalar estimates the engine's own discretisation error at its "
+                         "setting."))
         qs2 = list(cert.convergence[0].changes)
         out.append(("table", ["case"] + [f"|d {q}|" for q in qs2] + ["refined status", "refined seconds"],
                     [[v.name] + [_num(v.changes[q], ".2e") for q in qs2] + [v.status.value, _num(v.seconds, ".1f")]
