@@ -3,7 +3,7 @@
 ```python file=NAME``` blocks are written to NAME, ```python``` blocks are executed (one namespace
 for the page), ```console``` lines `$ boomdeploy ...` run through the CLI and must end with the
 exit status their `# exit status N` comment states.  Certification reads one reference case here
-(the project's first damped non-fragile one, or the tests' stand-in until the table exists) and
+(a damped non-fragile one of the project's table, or the tests' stand-in until it exists) and
 skips the convergence rerun, so the page's commands cost seconds, not minutes."""
 import re
 import shlex
@@ -32,7 +32,10 @@ def small_reference():
         from boomdeploy import Case
 
         return (make("free-damped", Case(1.0, m_R=2.0, zeta=0.05)),)
-    return tuple(r for r in load() if not r.fragile and r.case.zeta > 0)[:1]
+    # a damped, non-fragile case where the boom bends (|w_lock| > 0.01) at moderate k (MuJoCo's N = 20 is
+    # converged there, docs/mujoco.md)
+    return tuple(r for r in load() if not r.fragile and r.case.zeta > 0 and abs(r.w_lock) > 0.01
+                 and r.case.k <= 3 and r.post_lock_periods is not None)[:1]
 
 
 def test_the_tutorial_runs_as_written(tmp_path, monkeypatch, capsys):
