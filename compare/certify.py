@@ -218,11 +218,13 @@ def judge(ref, result: Deployment, seconds: float) -> CaseReport:
 
 def load_reference():
     """The project's reference table (compare/reference.py)."""
+    from .reference import load
+
     try:
-        from .reference import load
-    except ImportError:
-        raise ParameterError("this version of boomdeploy has no reference table (compare/reference.py)") from None
-    return tuple(load())
+        return tuple(load())
+    except FileNotFoundError:
+        raise ParameterError("the reference table (boomdeploy/compare/reference.json) is not installed: "
+                             "python -m boomdeploy.compare.reference makes it") from None
 
 
 def certify(engine, *, reference=None, cases: list[str] | None = None, workers: int | None = None,

@@ -91,3 +91,23 @@ def test_a_case_the_engine_does_not_lock_up_on_fails_on_its_status(reference):
     cert = C.certify(MujocoEngine(n=6, tau_max=1.0), reference=reference[:1], workers=1, convergence=0)
     (case,) = cert.cases
     assert case.status is Status.NO_LOCKUP and "status no-lockup, the reference is locked" in case.problems[0]
+
+
+def test_a_reduced_level_on_the_project_reference_table(tmp_path):
+    """The memo's f4 level on every case of the shipped table (cheap): below the threshold, damped,
+    it is within the rule in tau_D; where the boom bends far (k >= 10) it is not."""
+    from boomdeploy.compare.reference import load
+
+    try:
+        table = load()
+    except FileNotFoundError:
+        pytest.skip("the reference table's data (compare/reference.json) is not in this checkout")
+    cert = C.certify(get_engine("f4"), reference=table, workers=1)
+    assert len(cert.cases) == len(table) and not cert.convergence            # f4 has no discretisation
+    by = {c.name: c for c in cert.cases}
+    tau = lambda name: next(ch for ch in by[name].checks if ch.quantity == "tau_D")  # noqa: E731
+    assert tau("fixed-mT1-k0.05-z0.02").passed
+    assert not tau("fixed-mT1-k30-z0.02").passed
+    assert {c.name for c in cert.cases if c.fragile} == {r.name for r in table if r.fragile}
+    text = write_report(cert, tmp_path / "f4").read_text()
+    assert all((f"| {r.name} * |" in text) == r.fragile for r in table)     # fragile rows marked

@@ -23,9 +23,11 @@ BLOCK = re.compile(r"```(\w+)(?: file=(\S+))?\n(.*?)```", re.S)
 
 
 def small_reference():
+    from boomdeploy.compare.reference import load
+
     try:
-        from boomdeploy.compare.reference import load
-    except ImportError:
+        table = load()
+    except FileNotFoundError:      # the table's data is not in this checkout yet
         sys.path.insert(0, str(Path(__file__).parent))
         from standin_reference import make
 
@@ -34,7 +36,7 @@ def small_reference():
         return (make("free-damped", Case(1.0, m_R=2.0, zeta=0.05)),)
     # a damped, non-fragile case where the boom bends (|w_lock| > 0.01) at moderate k (MuJoCo's N = 20 is
     # converged there, docs/mujoco.md)
-    return tuple(r for r in load() if not r.fragile and r.case.zeta > 0 and abs(r.w_lock) > 0.01
+    return tuple(r for r in table if not r.fragile and r.case.zeta > 0 and abs(r.w_lock) > 0.01
                  and r.case.k <= 3 and r.post_lock_periods is not None)[:1]
 
 
