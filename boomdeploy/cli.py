@@ -130,7 +130,7 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument("--nondimensional", action="store_true", help="outputs over the scenario's [scales]")
 
     cert = sub.add_parser("certify", help="certify an engine against the reference table: DIR/report.md, "
-                          "report.html, errors.csv; exit status 0 when it passes, 1 when not")
+                          "report.html, errors.csv; exit status 0 when it passes, 5 when not")
     cert.add_argument("engine", metavar="SPEC", help="engine word: a level, exudyn[:...], mujoco[:n=N:dt=D], "
                       "a plug-in name or package.module:callable[:opt=val...]")
     cert.add_argument("--out", default="certification", help="report folder (default certification/)")
@@ -150,6 +150,8 @@ def _parser() -> argparse.ArgumentParser:
 
 
 EXIT = {"locked": 0, "no-lockup": 3, "failed": 4}
+NOT_CERTIFIED = 5
+"""``certify``'s exit status when the engine does not pass (README, "Exit status")."""
 """``run``'s exit status by the result's status (README, "Exit status")."""
 
 
@@ -401,7 +403,7 @@ def _certify(args) -> int:
     report = write_report(cert, args.out, plots=not args.no_plots)
     print(cert.summary())
     print(f"report: {report} and {report.with_suffix('.html')}")
-    return 0 if cert.passed else 1
+    return 0 if cert.passed else NOT_CERTIFIED
 
 
 def _reproduce(args) -> int:

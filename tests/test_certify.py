@@ -79,7 +79,7 @@ def test_the_cli_exit_status_is_the_verdict(reference, tmp_path, monkeypatch, ca
                  "--workers", "1", "--convergence", "0", "--no-progress"]) == 0
     assert "PASSED" in capsys.readouterr().out
     assert main(["certify", "rigid", "--out", str(tmp_path / "no"), "--workers", "1", "--no-plots",
-                 "--no-progress"]) == 1
+                 "--no-progress"]) == 5
     assert (tmp_path / "no" / "report.html").exists()
     assert main(["certify", "rigid", "--cases", "nope", "--no-progress"]) == 2
     assert "unknown reference case" in capsys.readouterr().err

@@ -446,7 +446,15 @@ def test_bad_values_name_the_option_they_came_from(args, flag, capsys):
 def test_run_exit_status_says_the_status(status, monkeypatch, capsys):
     from boomdeploy.compare.engines import ReducedEngine
 
-    monkeypatch.setattr(ReducedEngine, "__call__", lambda self, case: Deployment(case, "f4", status, "told"))
+    from boomdeploy import Failure
+    from boomdeploy.reduced import deploy
+
+    def told(self, case):        # a result of that status that keeps the result schema (compare/schema.py)
+        if status is Status.LOCKED:
+            return deploy(case, "rigid")
+        return Deployment(case, "f4", status, "told", failure=Failure.SOLVER if status is Status.FAILED else None)
+
+    monkeypatch.setattr(ReducedEngine, "__call__", told)
     assert main(["run", "--k", "1"]) == EXIT[status.value]
     assert EXIT == {"locked": 0, "no-lockup": 3, "failed": 4}
     readme = (ROOT / "README.md").read_text()
