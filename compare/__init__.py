@@ -4,7 +4,9 @@
     from boomdeploy.compare import get_engine, compare_case, sweep
 
 ``compare_case`` runs one case on every engine and gives each engine's errors against the first
-(the reference); ``sweep`` runs many points with a cache, a process pool or a Dask cluster.
+(the reference); ``sweep`` runs many points with a cache, a process pool or a Dask cluster;
+``certify.certify`` judges an engine against the reference table (compare/reference.py).  Every
+engine's result passes the result schema (compare/schema.py, docs/schema.md).
 The matching of histories (compare/match.py, scipy.interpolate) is loaded on first use, so a
 single run through an engine does not pay for it.
 """

@@ -21,8 +21,9 @@ MuJoCo's time *is* tau; lengths are over L, moments over EI/L):
   dt omega_max <= STABILITY = 0.25; omega_max is the chain's top frequency linearised at rest, and
   the moving chain was found unstable at dt omega_max = 0.5 (N = 40) although RK4's linear limit is
   2.83).  The total energy (springs + kinetic) may only fall (the damper takes, the springs keep);
-  a growth of more than ENERGY_GROWTH is reported as FAILED, so an unstable step never passes as
-  an answer.
+  a growth of more than ENERGY_GROWTH halves the default step and runs again (at most
+  MAX_HALVINGS times; a step the caller chose is kept) and is otherwise FAILED, so an unstable
+  step never passes as an answer.
 
 Why the segment chain and not MuJoCo's 1-D flex with elasticity: the chain is core MuJoCo
 (hinges, passive stiffness) with a known discretisation (the midpoint rule above, error
@@ -64,6 +65,7 @@ LOCK_RESOLUTION = 1e-6  # theta' at a crossing below which the crossing time is 
 POST_LOCK_STABILITY = 0.1   # post-lock-up step: dt omega_max at most this, or the deployment's dt where larger;
                             # measured at k = 10, m_T = 2, N = 10: M_R_peak within 3e-7 of dt = 1e-4 (0.25: 0.4 %
                             # off and 6 % of the energy lost to RK4 over the window)
+MAX_HALVINGS = 3      # of the default step, when the energy grows (UnstableStep)
 TAU_LIMIT_FLOOR = 10.0  # no-lock-up limit at least this (as the Exudyn model: models/accuracy.py)
 BLOW_UP = 1e3          # |w/L| beyond this: the motion blew up
 
@@ -237,6 +239,11 @@ def _step_to(ch: Chain, S: _States, start: np.ndarray, h: float) -> float:
     return float(ch.data.qpos[ch.qpos_index("theta")]) - math.pi / 2
 
 
+class UnstableStep(RunFailure):
+    """The energy grew: the step is too large for the moving chain (its top frequency at rest,
+    which sets the default step, underestimates it at large deflection)."""
+
+
 def energy(ch: Chain, S: "_States", states: np.ndarray) -> np.ndarray:
     """Kinetic plus spring energy of each state (MuJoCo's own, with the energy flag on).  The
     joint damping only dissipates and the springs are conservative, so this never grows on a
@@ -291,7 +298,7 @@ def deploy_phase(ch: Chain, tau_max: float, dtau_out: float, deadline: float):
         hist = _histories(ch, S, samples)
         grown = np.flatnonzero(energy(ch, S, new) > e0 * (1 + ENERGY_GROWTH)) if len(new) else []
         if len(grown):
-            raise RunFailure(Failure.BLOW_UP, f"the energy grew by more than {ENERGY_GROWTH:g} of its start at tau = "
+            raise UnstableStep(Failure.BLOW_UP, f"the energy grew by more than {ENERGY_GROWTH:g} of its start at tau = "
                                               f"{new[grown[0], 0]:.6g} (the springs keep it and the damper only takes "
                                               "it): the RK4 step dt is unstable for this chain, take a smaller dt",
                              hist)
@@ -483,10 +490,17 @@ class MujocoEngine:
 
     def _run(self, case: Case, info: dict, deadline: float) -> dict:
         dt = self.step(case)
-        info["dt"] = dt
-        ch = Chain.build(case, self.n, dt)
         tau_max = case.tau_limit(TAU_LIMIT_FLOOR) if self.tau_max is None else self.tau_max
-        hist, lock = deploy_phase(ch, tau_max, self.dtau_out, deadline)
+        for halving in range(MAX_HALVINGS + 1):   # a chosen step that breaks the energy law is halved
+            info["dt"], info["dt_halvings"] = dt, halving
+            ch = Chain.build(case, self.n, dt)
+            try:
+                hist, lock = deploy_phase(ch, tau_max, self.dtau_out, deadline)
+                break
+            except UnstableStep:
+                if self.dt is not None or halving == MAX_HALVINGS:    # a step the caller chose is kept
+                    raise
+                dt /= 2
         if lock is None:
             return {"status": Status.NO_LOCKUP, "reason": f"theta stayed below pi/2 up to tau_max = {tau_max:g}",
                     "histories": hist}
