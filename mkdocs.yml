@@ -59,6 +59,8 @@ nav:
   - The reference table: reference.md
   - The ritz level: ritz.md
   - Plugging in an engine: engines.md
+  - The result schema: schema.md
+  - The MuJoCo engine: mujoco.md
   - Performance: performance.md
   - Reliability: reliability.md
   - Notebooks:

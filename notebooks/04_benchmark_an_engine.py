@@ -86,7 +86,7 @@ results, rows = compare_case(case, engines)
 cols = ("d_tau_D", "theta_max_abs", "theta_rms", "v_max_abs", "w_max_abs")
 print(f"{'engine':>18s} vs {'ref':5s}" + "".join(f"{c:>15s}" for c in cols))
 for row in rows:
-    print(f"{row['model']:>18s} vs {row['against']:5s}" + "".join(f"{row[c]:15.2e}" for c in cols))
+    print(f"{row.model:>18s} vs {row.against:5s}" + "".join(f"{getattr(row, c):15.2e}" for c in cols))
 for r in results:
     print(f"{r.model:>18s}: {r.status.value}, tau_D = {r.tau_D:.6f}, v/L at lock-up = {r.v_lock:.4f}")
 

@@ -1,8 +1,10 @@
 """docs/engines.md runs as written: its blocks in order, in an empty folder.
 
 ```python file=NAME``` blocks are written to NAME, ```python``` blocks are executed (one namespace
-for the page), ```console``` lines `$ boomdeploy ...` run through the CLI and must end with the
-exit status their `# exit status N` comment states.  Certification reads one reference case here
+for the page), each line of a ```bash``` block (`boomdeploy ...`) runs through the CLI and must end
+with the exit status its `# exit status N` comment states; the install block is not run.  (The
+docs-wide runner, tests/test_docs.py, skips these blocks with that reason: it has no small
+reference table and no files written from blocks.)  Certification reads one reference case here
 (a damped non-fragile one of the project's table, or the tests' stand-in until it exists) and
 skips the convergence rerun, so the page's commands cost seconds, not minutes."""
 import re
@@ -47,7 +49,7 @@ def test_the_tutorial_runs_as_written(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(C, "load_reference", lambda: reference)
     monkeypatch.setattr(C, "CONVERGENCE_CASES", 0)       # the convergence rerun is tested in test_certify.py
     namespace = {"__name__": "engines_doc"}
-    ran = {"python": 0, "console": 0, "file": 0}
+    ran = {"python": 0, "cli": 0, "file": 0}
     try:
         for lang, name, code in BLOCK.findall(DOC.read_text()):
             if name:
@@ -56,18 +58,18 @@ def test_the_tutorial_runs_as_written(tmp_path, monkeypatch, capsys):
             elif lang == "python":
                 exec(compile(code, f"engines.md block {sum(ran.values())}", "exec"), namespace)
                 ran["python"] += 1
-            elif lang == "console":
+            elif lang == "bash" and "pip install" not in code:
                 for line in code.splitlines():
-                    if not line.startswith("$ "):
+                    if not line.strip():
                         continue
                     expected = int(re.search(r"# exit status (\d+)", line).group(1))
-                    argv = shlex.split(line[2:], comments=True)
+                    argv = shlex.split(line, comments=True)
                     assert argv[0] == "boomdeploy"
                     assert main(argv[1:]) == expected, (line, capsys.readouterr())
-                    ran["console"] += 1
+                    ran["cli"] += 1
     finally:
         for mod in ("rigidboom", "test_my_engine"):
             sys.modules.pop(mod, None)
-    assert ran == {"python": 4, "console": 4, "file": 2}
+    assert ran == {"python": 4, "cli": 4, "file": 2}
     assert (tmp_path / "mujoco-report" / "report.html").exists()
     assert "rigidboom:deploy" in (tmp_path / "errors.csv").read_text()
