@@ -158,6 +158,12 @@ NOT_CERTIFIED = 5
 def _run(args) -> int:
     case = Case(**_given(args))
     _check_post_lock(args.post_lock)
+    from .words import check_word
+
+    try:
+        check_word(args.model)              # an unknown word before the engines (and numpy) load
+    except ParameterError as exc:
+        raise ParameterError(f"argument --model: {exc}") from None
     from .compare.engines import ExudynEngine, get_engine, safe_run
     from .compare.plugins import as_engine
 

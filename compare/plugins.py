@@ -28,20 +28,7 @@ from importlib import metadata
 
 from ..case import ParameterError
 
-GROUP = "boomdeploy.engines"
-BUILTIN = ("exudyn", "mujoco")     # besides the reduced levels
-
-
-def _builtin_names() -> tuple[str, ...]:
-    from ..reduced.levels import NAMES
-
-    return NAMES + BUILTIN
-
-
-def is_import_word(spec: str) -> bool:
-    """``module:callable[...]``: a second ':' field that is no ``name=value`` option."""
-    head, *rest = spec.strip().split(":")
-    return bool(rest) and "=" not in rest[0] and head not in _builtin_names()
+from ..words import GROUP, check_word, entry_points, is_import_word  # noqa: F401  (GROUP: the group's name)
 
 
 def _value(text: str):
@@ -63,11 +50,6 @@ def _options(items: list[str], spec: str) -> dict:
     return options
 
 
-def entry_points() -> dict:
-    """The installed plug-ins: name -> entry point of the group ``boomdeploy.engines``."""
-    return {ep.name: ep for ep in metadata.entry_points(group=GROUP)}
-
-
 def plugin(spec: str, *, post_lock_periods: float | None = None):
     """The engine of a plug-in word (an entry-point name or ``module:callable``, options after ':')."""
     text = spec.strip()
@@ -76,12 +58,8 @@ def plugin(spec: str, *, post_lock_periods: float | None = None):
         obj = _import(module_name.strip(), attr.strip(), text)
         name = f"{module_name.strip()}:{attr.strip()}"
     else:
-        name, *items = text.split(":")
+        name, *items = check_word(text).split(":")
         eps = entry_points()
-        if name not in eps:
-            known = ", ".join(_builtin_names() + tuple(sorted(eps)))
-            raise ParameterError(f"unknown model {name!r}; known: {known}; or give package.module:callable "
-                                 "(see docs/engines.md)")
         try:
             obj = eps[name].load()
         except Exception as exc:

@@ -9,8 +9,8 @@ pytest.importorskip("mujoco")
 
 from boomdeploy import Case, Failure, Status  # noqa: E402
 from boomdeploy.compare import get_engine  # noqa: E402
-from boomdeploy.compare.mujoco_engine import (Chain, MujocoEngine, _States, deploy_phase, latch,  # noqa: E402
-                                              outputs)
+from boomdeploy.compare.mujoco_engine import (Chain, MujocoEngine, _captured_warnings, _States,  # noqa: E402
+                                              deploy_phase, latch, outputs)
 from boomdeploy.compare.schema import violations  # noqa: E402
 from boomdeploy.result import RunFailure  # noqa: E402
 
@@ -69,8 +69,9 @@ def test_latch_stops_the_root_and_keeps_the_hub_momentum():
 def test_mujocos_silent_reset_is_a_failure():
     ch = Chain.build(FIXED, 6, 1e-4)
     ch.data.qvel[0] = np.nan                       # MuJoCo warns and resets the state instead of failing
-    with pytest.raises(RunFailure) as err:
+    with _captured_warnings() as said, pytest.raises(RunFailure) as err:
         deploy_phase(ch, 1.0, 2e-3, math.inf)
+    assert "QVEL" in said[0]                       # its text, kept out of MUJOCO_LOG.TXT
     assert err.value.failure is Failure.SOLVER and "mjWARN" in err.value.reason
 
 
