@@ -1,6 +1,6 @@
 """docs/engines.md runs as written: its blocks in order, in an empty folder.
 
-```python file=NAME``` blocks are written to NAME, ```python``` blocks are executed (one namespace
+```python``` blocks whose first line is `# file: NAME` are written to NAME, ```python``` blocks are executed (one namespace
 for the page), each line of a ```bash``` block (`boomdeploy ...`) runs through the CLI and must end
 with the exit status its `# exit status N` comment states; the install block is not run.  (The
 docs-wide runner, tests/test_docs.py, skips these blocks with that reason: it has no small
@@ -21,7 +21,7 @@ pytest.importorskip("mujoco")
 pytest.importorskip("pandas")
 
 DOC = Path(__file__).resolve().parents[1] / "docs" / "engines.md"
-BLOCK = re.compile(r"```(\w+)(?: file=(\S+))?\n(.*?)```", re.S)
+BLOCK = re.compile(r"```(\w+)\n(?:# file: (\S+)\n)?(.*?)```", re.S)
 
 
 def small_reference():
