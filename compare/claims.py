@@ -5,7 +5,7 @@ text's words.  Verdict rules are stated in each row (``rule``).
 from __future__ import annotations
 
 import math
-from functools import lru_cache
+from functools import lru_cache, partial
 
 import numpy as np
 import scipy.linalg as sl
@@ -250,9 +250,12 @@ def one_mode_vs_full(run):
     and the one-mode omega_2 of eq (13)."""
     rows, curves = [], []
     n, dt = run.plan.exudyn[-1]
-    for k, style in ((0.1, "-"), (0.5, "--")):
+    f4, ex = ReducedEngine("f4"), ExudynEngine(n, dt, estimate=False)
+    ks = ((0.1, "-"), (0.5, "--"))
+    runs = iter(run.deployments([(e, Case(k, zeta=0.0)) for k, _ in ks for e in (f4, ex)]))
+    for k, style in ks:
         case = Case(k, zeta=0.0)
-        pair = {"f4": ReducedEngine("f4")(case), "exudyn": ExudynEngine(n, dt, estimate=False)(case)}
+        pair = {"f4": next(runs), "exudyn": next(runs)}
         row = {"k": k, "omega_2_one_mode": cf.coupled_frequencies(case)[1]}
         for name, r in pair.items():
             h = r.histories
@@ -269,7 +272,7 @@ def one_mode_vs_full(run):
                                                               "lw": 1.0}))
         row["phase_drift_at_lock_rad"] = (row["ripple_omega_f4"] - row["ripple_omega_exudyn"]) * row["tau_D_f4"]
         rows.append(row)
-    run.save(figures.histories(r"One-mode ($f_4$) against full (Exudyn): flexural ripple of $\theta$", curves,
+    run.save(partial(figures.histories, r"One-mode ($f_4$) against full (Exudyn): flexural ripple of $\theta$", curves,
                                ylabel=r"$\theta - \theta_{rigid}$ [rad]", hline=0.0), "one_mode_vs_full",
              "Beyond the memo: the ripple theta - theta_rigid of the one-mode f4 model and of Exudyn "
              f"(n_el = {n}, dtau = {dt:g}); their frequencies differ, so the phase at lock-up differs")

@@ -14,8 +14,8 @@ from ..case import ParameterError
 from ..provenance import stamp
 
 
-def atomic_write(path: Path, text: str) -> None:
-    """Write text so that the file is either the old one or the whole new one, never half.
+def atomic_write(path: Path, text: str | bytes) -> None:
+    """Write text (or bytes) so that the file is either the old one or the whole new one, never half.
     An OSError names ``path``, not the temporary file beside it."""
     path = Path(path)
     try:
@@ -24,7 +24,7 @@ def atomic_write(path: Path, text: str) -> None:
     except OSError as err:
         raise OSError(err.errno, f"cannot write {path}: {err.strerror}") from None
     try:
-        with os.fdopen(fd, "w") as f:
+        with os.fdopen(fd, "wb" if isinstance(text, bytes) else "w") as f:
             f.write(text)
         umask = os.umask(0)
         os.umask(umask)

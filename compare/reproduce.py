@@ -15,9 +15,15 @@ scan and refined by bisection in log k.
 """
 from __future__ import annotations
 
+from functools import partial
+
+import hashlib
 import json
 import math
+import os
+import pickle
 import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -28,10 +34,10 @@ from ..provenance import stamp
 from ..result import Concern, Failure
 from ..reduced import closed_form as cf
 from ..reduced.levels import MEMO as LEVELS5    # the memo's approximation levels (figs 5b, 6b)
-from .engines import ExudynEngine, ReducedEngine
+from .engines import ExudynEngine, ReducedEngine, safe_run
 from .files import atomic_write, write_table
 from .progress import Progress
-from .sweep import sweep
+from .sweep import Point, _worker_init, sweep
 from . import figures, reference
 
 INF = math.inf
@@ -42,7 +48,7 @@ class Plan:
     """Grids and discretisations of one reproduce run."""
 
     k_grid: tuple                 # figs 5, 6 (m_T = 1, m_R = inf)
-    k_moment: tuple               # fig 9, below the threshold
+    k_moment: tuple               # fig 9, below the threshold (on k_grid: its runs give figs 5-6 too)
     exudyn: tuple                 # (n_el, dtau) discretisations: the band; the last is the finest
     m_R_grid: tuple               # fig 7
     m_T_fig7: tuple
@@ -61,11 +67,11 @@ def _geom(a, b, n):
     return tuple(float(x) for x in np.geomspace(a, b, n))
 
 
-QUICK = Plan(k_grid=_geom(0.01, 100, 9), k_moment=_geom(0.01, 1, 4), exudyn=((4, 2e-3), (8, 2e-3)),
+QUICK = Plan(k_grid=_geom(0.01, 100, 9), k_moment=_geom(0.01, 100, 9)[:5:2], exudyn=((4, 2e-3), (8, 2e-3)),
              m_R_grid=_geom(0.01, 100, 9), m_T_fig7=(0.0, 1.0), map_m_R=(1.0, INF), map_m_T=(1.0,),
              map_scan=_geom(0.1, 100, 7), map_bisections=2, exudyn_map=(4, 2e-3),
              k_ritz=_geom(0.1, 10, 3), ritz_modes=(1, 4))
-FULL = Plan(k_grid=_geom(0.01, 100, 49), k_moment=_geom(0.01, 1, 13),
+FULL = Plan(k_grid=_geom(0.01, 100, 49), k_moment=_geom(0.01, 100, 49)[:25:2],
             exudyn=((8, 1e-3), (16, 1e-3), (16, 5e-4), (32, 5e-4)),
             m_R_grid=_geom(0.01, 100, 41), m_T_fig7=(0.0, 0.25, 1.0, 4.0),
             map_m_R=(0.1, 0.3, 1.0, 3.0, 10.0, INF), map_m_T=(0.0, 0.3, 1.0, 3.0),
@@ -82,25 +88,90 @@ class Run:
     workers: int | None = None
     progress: Progress = field(default_factory=lambda: Progress(enabled=False))
     files: list = field(default_factory=list)
+    figures: list = field(default_factory=list)     # queued: (name, drawing), see ``save``
 
     def sweep(self, engines, cases):
         """The rows of a cached sweep, counted in the current stage of the run's progress."""
         return sweep(engines, cases, cache_dir=self.out / "cache", workers=self.workers,
                      progress=self.progress).rows
 
-    def save(self, fig, name: str, caption: str):
-        import matplotlib.pyplot as plt
+    def deployments(self, pairs) -> list:
+        """Whole Deployments (histories included) of (engine, case) pairs, for the figures that plot
+        histories: computed in the pool, kept pickled in cache/runs/ under the sweep's point key (a
+        file that does not load is computed again)."""
+        folder = self.out / "cache" / "runs"
+        folder.mkdir(parents=True, exist_ok=True)
+        points = [Point(e, c) for e, c in pairs]
+        got = {}
+        for p in points:
+            try:
+                got[p.key] = pickle.loads((folder / f"{p.key}.pkl").read_bytes())
+            except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ValueError):
+                pass
+        todo = list({p.key: p for p in points if p.key not in got}.values())
+        workers = min(len(todo), self.workers or os.cpu_count() or 1)
+        if workers > 1:
+            with ProcessPoolExecutor(workers, initializer=_worker_init, initargs=(os.getpid(),)) as pool:
+                results = list(pool.map(_deployment, todo))
+        else:
+            results = [_deployment(p) for p in todo]
+        for p, r in zip(todo, results):
+            atomic_write(folder / f"{p.key}.pkl", pickle.dumps(r))
+            got[p.key] = r
+        return [got[p.key] for p in points]
 
-        for ext in ("png", "pdf"):
-            fig.savefig(self.out / f"{name}.{ext}", dpi=150, bbox_inches="tight",
-                        metadata={"Creator": f"boomdeploy {stamp()['boomdeploy']}"})
-        plt.close(fig)
+    def save(self, draw, name: str, caption: str):
+        """Queue a figure: ``draw()`` (a partial of a compare.figures function) makes it; ``render``
+        draws the queue in the pool."""
+        self.figures.append((name, draw))
         self.files.append(("figure", name, caption))
+
+    def render(self):
+        """Write the queued figures (PNG and PDF) in a process pool, each one only when its drawing
+        (function and data, pickled, with the source's hash) differs from the one that made the files
+        there (its digest beside them in cache/figures/): a warm rerun draws none."""
+        folder = self.out / "cache" / "figures"
+        folder.mkdir(parents=True, exist_ok=True)
+        source = stamp()["source"]
+        todo = []
+        for name, draw in self.figures:
+            digest = hashlib.sha256(pickle.dumps((source, draw))).hexdigest()
+            made = folder / f"{name}.sha256"
+            if not (made.exists() and made.read_text() == digest and
+                    all((self.out / f"{name}.{ext}").exists() for ext in ("png", "pdf"))):
+                todo.append((self.out, name, draw, digest))
+        self.figures = []
+        if not todo:
+            return
+        workers = min(len(todo), self.workers or os.cpu_count() or 1)
+        if workers == 1:
+            for job in todo:
+                _render(*job)
+            return
+        with ProcessPoolExecutor(workers, initializer=_worker_init, initargs=(os.getpid(),)) as pool:
+            for fut in as_completed([pool.submit(_render, *job) for job in todo]):
+                fut.result()
 
     def table(self, rows, name: str, caption: str, meta: dict):
         for ext in ("csv", "md"):
             write_table(self.out / f"{name}.{ext}", rows, {"plan": _plan_meta(self.plan), **meta}, caption)
         self.files.append(("table", name, caption))
+
+
+def _deployment(point: Point):
+    return safe_run(point.engine, point.case)
+
+
+def _render(out: Path, name: str, draw, digest: str) -> None:
+    """Draw one figure into ``out`` (PNG and PDF), then record the digest of its drawing."""
+    import matplotlib.pyplot as plt
+
+    fig = draw()
+    for ext in ("png", "pdf"):
+        fig.savefig(out / f"{name}.{ext}", dpi=150, bbox_inches="tight",
+                    metadata={"Creator": f"boomdeploy {stamp()['boomdeploy']}"})
+    plt.close(fig)
+    atomic_write(out / "cache" / "figures" / f"{name}.sha256", digest)
 
 
 def _plan_meta(plan: Plan) -> dict:
@@ -125,7 +196,7 @@ def do_fig3(run: Run):
     I = cf.Inertia.of(Case(1.0))
     w_star = math.sqrt(I.I_ww / (I.I_ww - I.I_tw**2))
     omega_w = np.array([cf.uncoupled_frequencies(Case(x))[2] for x in k])
-    run.save(figures.fig3(k, w[:, 0], w[:, 1], omega_w, w_star), "fig3_frequencies",
+    run.save(partial(figures.fig3, k, w[:, 0], w[:, 1], omega_w, w_star), "fig3_frequencies",
              "Fig. 3: omega_1, omega_2 of eq (9) against k (m_T = 1), with their limits")
 
 
@@ -137,34 +208,55 @@ def do_fig4(run: Run):
         thetas[f"k = {k:g}"] = sol.theta(tau)
         tds[f"k = {k:g}"] = sol.tau_D()
     thetas["rigid boom"] = cf.rigid_theta(tau, 0.0)
-    run.save(figures.fig4(tau, thetas, tds), "fig4_theta_histories",
+    run.save(partial(figures.fig4, tau, thetas, tds), "fig4_theta_histories",
              "Fig. 4: theta(tau) of eq (10) for k = 0.1 and 0.9, and the rigid boom (m_T = 1, m_R = inf); "
              "dotted lines: lock-up")
 
 
 def deployment_data(run: Run):
-    """tau_D and w_lock on the k grid for the five levels and every Exudyn discretisation."""
+    """tau_D and w_lock on the k grid for the five levels and every Exudyn discretisation.  Where
+    fig 9 needs a post-lock run (its k grid), that run gives the deployment too (the same steps up to
+    lock-up, then the window): one run for both figures; a deployment-only run only where the
+    post-lock window failed after lock-up."""
     cases = [Case(k) for k in run.plan.k_grid]
     red = run.sweep([ReducedEngine(l) for l in LEVELS5], cases)
-    exu = run.sweep([ExudynEngine(n, dt, estimate=False) for n, dt in run.plan.exudyn], cases)
-    return red, exu
+    both = [Case(k) for k in run.plan.k_moment if k in run.plan.k_grid]
+    post = run.sweep(fig9_exudyn(run), both)
+    again = {Case(r["k"]) for r in post if r["status"] != "locked"}
+    exu = run.sweep([ExudynEngine(n, dt, estimate=False) for n, dt in run.plan.exudyn],
+                    [c for c in cases if c not in both or c in again])
+    return red, [*exu, *(r for r in post if Case(r["k"]) not in again)]
+
+
+def fig9_exudyn(run: Run) -> list:
+    """The Exudyn engines of fig 9: every discretisation, deployment then the post-lock window."""
+    return [ExudynEngine(n, dt, post_lock_periods=run.plan.post_lock_periods, estimate=False)
+            for n, dt in run.plan.exudyn]
+
+
+def _discretisation(row) -> tuple | None:
+    """(n_el, dtau) of an Exudyn row, None for other engines."""
+    if row["model"] != "exudyn":
+        return None
+    options = json.loads(row["engine_key"])["options"]
+    return options["n_el"], options["dtau"]
 
 
 def fragile_points(red, exu, finest) -> dict[str, list[float]]:
     """{model: the k of the figs 5-6 grid whose first passage is fragile}, the reduced levels and
     Exudyn's finest discretisation (the claims read those)."""
-    key = ExudynEngine(*finest, estimate=False).key
     out: dict[str, list[float]] = {}
-    for r in [*red, *(r for r in exu if r["engine_key"] == key)]:
+    for r in [*red, *(r for r in exu if _discretisation(r) == tuple(finest))]:
         if Concern.FRAGILE_PASSAGE.value in r.get("warning_kinds", "").split(";"):
             out.setdefault(r["model"], []).append(r["k"])
     return out
 
 
-def _band(rows, keys, ks, name):
-    """(k, min, max, last) of one quantity over the engines ``keys`` (the last: the finest)."""
-    index = {(r["engine_key"], r["k"]): r for r in rows}
-    vals = np.array([[_val(index.get((key, k)), name) for k in ks] for key in keys])
+def _band(rows, discretisations, ks, name):
+    """(k, min, max, last) of one quantity over the Exudyn rows of ``discretisations`` ((n_el, dtau);
+    the last: the finest)."""
+    index = {(_discretisation(r), r["k"]): r for r in rows if r["model"] == "exudyn"}
+    vals = np.array([[_val(index.get((tuple(d), k)), name) for k in ks] for d in discretisations])
     with np.errstate(all="ignore"):
         lo = np.nanmin(vals, axis=0) if np.isfinite(vals).any() else vals[0]
         hi = np.nanmax(vals, axis=0) if np.isfinite(vals).any() else vals[0]
@@ -178,28 +270,27 @@ def do_figs56(run: Run, red, exu):
     td = {m: col(m, "tau_D") for m in LEVELS5}
     w_signed = {m: col(m, "w_lock") for m in LEVELS5}
     wl = {m: np.abs(w) for m, w in w_signed.items()}
-    keys = [ExudynEngine(n, dt, estimate=False).key for n, dt in run.plan.exudyn]
-    band_t = _band(exu, keys, ks, "tau_D")
-    band_w_signed = _band(exu, keys, ks, "w_lock")
+    band_t = _band(exu, run.plan.exudyn, ks, "tau_D")
+    band_w_signed = _band(exu, run.plan.exudyn, ks, "w_lock")
     band_w = (band_w_signed[0], *np.sort(np.abs(np.array(band_w_signed[1:3])), axis=0), np.abs(band_w_signed[3]))
     rig = (math.pi / 2, r"rigid boom, $\pi/2$")
     refs = [r for r in reference.load() if r.case == Case(r.case.k)]      # m_T = 1, fixed hub, undamped
     ref_points = {q: (np.array([r.case.k for r in refs]), np.array([abs(r.value(q)) for r in refs]),
                       np.array([getattr(r.errors, q) for r in refs])) for q in ("tau_D", "w_lock")}
-    run.save(figures.curves_vs_k("Fig. 5a  Deployment time: exact, linear, $f_4$", r"$\tau_D$", ks,
+    run.save(partial(figures.curves_vs_k, "Fig. 5a  Deployment time: exact, linear, $f_4$", r"$\tau_D$", ks,
                                  {m: td[m] for m in ("linear", "f4")}, band=band_t, hline=rig,
                                  points=ref_points["tau_D"]),
              "fig5a_tau_D", "Fig. 5a: tau_D against k, Exudyn (band: spread over the discretisations; circles: the "
              "reference table with its error bars) "
              "against the linear and f4 levels (m_T = 1, m_R = inf)")
-    run.save(figures.curves_vs_k("Fig. 5b  Deployment time: levels $f_1$..$f_4$", r"$\tau_D$", ks,
+    run.save(partial(figures.curves_vs_k, "Fig. 5b  Deployment time: levels $f_1$..$f_4$", r"$\tau_D$", ks,
                                  {m: td[m] for m in ("f1", "f2", "f3", "f4")}, hline=rig),
              "fig5b_tau_D_levels", "Fig. 5b: tau_D against k for f1..f4 (f1 missing where it blows up)")
-    run.save(figures.curves_vs_k("Fig. 6a  Tip deflection at lock-up: exact, linear, $f_4$", r"$|w/L|$ at $\tau_D$",
+    run.save(partial(figures.curves_vs_k, "Fig. 6a  Tip deflection at lock-up: exact, linear, $f_4$", r"$|w/L|$ at $\tau_D$",
                                  ks, {m: wl[m] for m in ("linear", "f4")}, band=band_w,
                                  hline=(1.0, "w = L"), points=ref_points["w_lock"]), "fig6a_w_lock",
              "Fig. 6a: |w/L| at lock-up against k: Exudyn band, linear, f4")
-    run.save(figures.curves_vs_k("Fig. 6b  Tip deflection at lock-up: levels $f_1$..$f_4$", r"$|w/L|$ at $\tau_D$",
+    run.save(partial(figures.curves_vs_k, "Fig. 6b  Tip deflection at lock-up: levels $f_1$..$f_4$", r"$|w/L|$ at $\tau_D$",
                                  ks, {m: wl[m] for m in ("f1", "f2", "f3", "f4")}, logy=True),
              "fig6b_w_lock_levels", "Fig. 6b: |w/L| at lock-up against k for f1..f4")
     w_exudyn = band_w_signed[3]
@@ -224,7 +315,7 @@ def do_fig7(run: Run):
                      [Case(1.0, m_T=mt, m_R=mr) for mt in run.plan.m_T_fig7 for mr in m_R])
     printed = {mt: [next(_val(r, "tau_D") for r in rows if r["m_T"] == mt and r["m_R"] == mr) for mr in m_R]
                for mt in run.plan.m_T_fig7}
-    run.save(figures.fig7(m_R, curves, printed), "fig7_rigid_tau_D",
+    run.save(partial(figures.fig7, m_R, curves, printed), "fig7_rigid_tau_D",
              "Fig. 7: rigid-boom tau_D against m_R for several m_T (derived eq 7 solid, printed dashed)")
     run.table([{"m_R": mr, "m_T": mt, "tau_D": curves[mt][i], "tau_D_printed_eq7": printed[mt][i]}
                for mt in run.plan.m_T_fig7 for i, mr in enumerate(m_R)], "fig7_data",
@@ -234,11 +325,10 @@ def do_fig7(run: Run):
 
 def do_fig8(run: Run):
     k, z = 0.16, 0.02
-    f4_0 = ReducedEngine("f4")(Case(k))
-    f4_d = ReducedEngine("f4")(Case(k, zeta=z))
     n, dt = run.plan.exudyn[-1]
-    ex_0 = ExudynEngine(n, dt, estimate=False)(Case(k))
-    ex_d = ExudynEngine(n, dt, estimate=False)(Case(k, zeta=z))
+    f4, ex = ReducedEngine("f4"), ExudynEngine(n, dt, estimate=False)
+    f4_0, f4_d, ex_0, ex_d = run.deployments([(f4, Case(k)), (f4, Case(k, zeta=z)), (ex, Case(k)),
+                                              (ex, Case(k, zeta=z))])
     tau = np.linspace(0, cf.rigid_tau_D(z), 500)
     curves = [("rigid assumption, 2 % damping (exact)", tau, cf.rigid_theta(tau, z), {"color": "tab:gray", "ls": "--"}),
               ("flexible, undamped ($f_4$)", f4_0.histories.tau, f4_0.histories.theta, {"color": "tab:red"}),
@@ -246,7 +336,7 @@ def do_fig8(run: Run):
               ("flexible, undamped (Exudyn)", ex_0.histories.tau, ex_0.histories.theta,
                {"color": "k", "lw": 0.7, "alpha": 0.6}),
               ("flexible, 2 % damping (Exudyn)", ex_d.histories.tau, ex_d.histories.theta, {"color": "k", "ls": ":"})]
-    run.save(figures.histories("Fig. 8  Effect of root damping, k = 0.16", curves), "fig8_damping",
+    run.save(partial(figures.histories, "Fig. 8  Effect of root damping, k = 0.16", curves), "fig8_damping",
              "Fig. 8: theta(tau) at k = 0.16 (m_T = 1, m_R = inf): rigid with 2 % damping, flexible "
              f"undamped and damped (f4 and Exudyn n_el = {n}, dtau = {dt:g})")
     return {"f4_0": f4_0, "f4_d": f4_d, "ex_0": ex_0, "ex_d": ex_d}
@@ -255,14 +345,13 @@ def do_fig8(run: Run):
 def do_fig9(run: Run):
     ks = list(run.plan.k_moment)
     p = run.plan.post_lock_periods
-    engines = [ReducedEngine("f4", p), ReducedEngine("rigid", p)] + \
-              [ExudynEngine(n, dt, post_lock_periods=p, estimate=False) for n, dt in run.plan.exudyn]
+    engines = [ReducedEngine("f4", p), ReducedEngine("rigid", p), *fig9_exudyn(run)]
     rows = run.sweep(engines, [Case(k) for k in ks])
     f4_rows, rig_rows = _by(rows, "f4"), _by(rows, "rigid")
     f4 = np.array([_val(f4_rows.get(k), "M_R_peak") for k in ks])
     rig = np.array([_val(rig_rows.get(k), "M_R_peak") for k in ks])
-    band = _band(rows, [e.key for e in engines[2:]], ks, "M_R_peak")
-    run.save(figures.curves_vs_k(f"Fig. 9  Peak root moment after lock-up ({p:g} periods)", r"$M_R / (EI/L)$",
+    band = _band(rows, run.plan.exudyn, ks, "M_R_peak")
+    run.save(partial(figures.curves_vs_k, f"Fig. 9  Peak root moment after lock-up ({p:g} periods)", r"$M_R / (EI/L)$",
                                  ks, {"f4": f4, "rigid": rig}, band=band, logy=True),
              "fig9_root_moment", "Fig. 9: peak post-lock-up root moment against k: flexible deployment "
              "(f4, then modal eq 14; Exudyn band) and rigid deployment then flexible (dashed in the memo)")
@@ -283,18 +372,17 @@ def do_ritz(run: Run):
     ritz = [ReducedEngine("ritz", modes=N) for N in run.plan.ritz_modes]
     exu = [ExudynEngine(n, dt, estimate=False) for n, dt in run.plan.exudyn]
     rows = run.sweep(ritz + exu, cases)
-    keys = [e.key for e in exu]
     data = {q: {e.modes: np.array([_val(_by(rows, e.name).get(k), q) for k in ks]) for e in ritz}
             for q in ("tau_D", "w_lock")}
-    band_t = _band(rows, keys, ks, "tau_D")
-    bw = _band(rows, keys, ks, "w_lock")
+    band_t = _band(rows, run.plan.exudyn, ks, "tau_D")
+    bw = _band(rows, run.plan.exudyn, ks, "w_lock")
     band_w = (bw[0], *np.sort(np.abs(np.array(bw[1:3])), axis=0), np.abs(bw[3]))
     label = lambda N: f"ritz, N = {N}"   # noqa: E731
-    run.save(figures.curves_vs_k(rf"ritz level: deployment time, $\zeta$ = {RITZ_ZETA:g}", r"$\tau_D$", ks,
+    run.save(partial(figures.curves_vs_k, rf"ritz level: deployment time, $\zeta$ = {RITZ_ZETA:g}", r"$\tau_D$", ks,
                                  {label(N): y for N, y in data["tau_D"].items()}, band=band_t),
              "ritz_tau_D", f"Beyond the memo: tau_D against k of the ritz level for N = "
              f"{', '.join(map(str, run.plan.ritz_modes))} and the Exudyn band (m_T = 1, m_R = inf, zeta = {RITZ_ZETA:g})")
-    run.save(figures.curves_vs_k(rf"ritz level: tip deflection at lock-up, $\zeta$ = {RITZ_ZETA:g}",
+    run.save(partial(figures.curves_vs_k, rf"ritz level: tip deflection at lock-up, $\zeta$ = {RITZ_ZETA:g}",
                                  r"$|w/L|$ at $\tau_D$", ks, {label(N): np.abs(y) for N, y in data["w_lock"].items()},
                                  band=band_w, logy=True),
              "ritz_w_lock", "Beyond the memo: |w/L| at lock-up against k of the ritz level for several N and "
@@ -332,27 +420,68 @@ CRITERIA = {"deflection": f"smallest k with |w/L| at lock-up >= {W_LARGE} (or a 
             "deploy_time": "smallest k with tau_D < tau_Dr(m_R, m_T)/2 (or a blow-up)"}
 
 
-def threshold(run: Run, make_engine, cells) -> dict:
+GUIDES = {"ritz": ("f4", "linear"), "exudyn": ("f4", "linear", "ritz")}   # whose k* bracket whose scan
+BRACKET = 2.0           # the scan of a costly engine spans its guides' k* within this factor either side
+
+
+def _window(scan, guides, cell) -> list[float]:
+    """The scan points of one cell for a costly engine: those within BRACKET of the k* the
+    guides (cheaper engines' maps, every criterion) found there, and the scan point just below
+    them, which must not be past the threshold (else ``threshold`` scans the rest below).  The
+    whole scan where a guide found no k* (nan) or there are no guides."""
+    ks = [m[cell] for m in guides]
+    if not ks or not all(math.isfinite(k) for k in ks):
+        return list(scan)
+    lo, hi = min(ks) / BRACKET, max(ks) * BRACKET
+    i = max(0, next((j for j, k in enumerate(scan) if k >= lo), len(scan)) - 1)
+    j = next((j for j, k in enumerate(scan) if k > hi), len(scan))
+    return list(scan[i:max(j, i + 2)])
+
+
+def threshold(run: Run, make_engine, cells, guides=()) -> dict:
     """{criterion: {(m_R, m_T): k*}} for one engine family: per criterion, the first point of the
     log-k scan past the threshold, refined by bisection in log k against its predecessor.  nan where
     no scan point is past it, or the first one already is (then k* lies below the scan).  tau_D and
     |w_lock| are not monotone in k (first passage): k* is the first crossing the scan finds.  The
-    scan is run once and shared by the criteria."""
+    scan is run once and shared by the criteria.  guides: maps of cheaper engines ({cell: k*}); the
+    scan then covers only the window around their k* (``_window``), widened to the whole scan below
+    it where its lowest point is already past, and above it where no point is: a crossing below a
+    window whose lowest point is not past is not looked for."""
     scan = list(run.plan.map_scan)
-    rows = run.sweep([make_engine()], [Case(k, m_T=mt, m_R=mr) for (mr, mt) in cells for k in scan])
+    windows = {c: _window(scan, guides, c) for c in cells}
     tr = {c: cf.rigid_lock(Case(1.0, m_T=c[1], m_R=c[0])).tau_D for c in cells}
+    engine = make_engine()
+
+    def rows_of(ks_of):
+        pts = [(c, k) for c in cells for k in ks_of[c]]
+        rs = run.sweep([engine], [Case(k, m_T=c[1], m_R=c[0]) for c, k in pts])
+        return {pt: r for pt, r in zip(pts, rs)}
+
+    got = rows_of(windows)
+    for _ in range(2):      # widen a window where its lowest point is past, or where no point is
+        more = {}
+        for c, ks in windows.items():
+            past = [any(beyond(crit, got[(c, k)], tr[c]) for crit in CRITERIA) for k in ks]
+            if past[0] and ks[0] > scan[0]:
+                more[c] = [k for k in scan if k < ks[0]]
+            elif not all(any(beyond(crit, got[(c, k)], tr[c]) for k in ks) for crit in CRITERIA) and ks[-1] < scan[-1]:
+                more[c] = [k for k in scan if k > ks[-1]]
+        if not more:
+            break
+        got.update(rows_of({c: more.get(c, []) for c in cells}))
+        windows = {c: sorted(set(windows[c]) | set(more.get(c, []))) for c in cells}
     out = {}
     for criterion in CRITERIA:
         brackets = {}
-        for n, cell in enumerate(cells):
-            rs = rows[n * len(scan):(n + 1) * len(scan)]       # sweep rows keep the point order
+        for cell in cells:
+            rs = [got[(cell, k)] for k in windows[cell]]
             i = next((j for j, r in enumerate(rs) if beyond(criterion, r, tr[cell])), None)
             brackets[cell] = (rs[i - 1]["k"], rs[i]["k"]) if i else None
         for _ in range(run.plan.map_bisections):
             mids = {c: math.sqrt(a * b) for c, (a, b) in ((c, br) for c, br in brackets.items() if br)}
             if not mids:
                 break
-            rs = run.sweep([make_engine()], [Case(m, m_T=c[1], m_R=c[0]) for c, m in mids.items()])
+            rs = run.sweep([engine], [Case(m, m_T=c[1], m_R=c[0]) for c, m in mids.items()])
             for (c, m), r in zip(mids.items(), rs):
                 a, b = brackets[c]
                 brackets[c] = (a, m) if beyond(criterion, r, tr[c]) else (m, b)
@@ -365,17 +494,20 @@ def do_threshold_map(run: Run):
     n, dt = run.plan.exudyn_map
     engines = {"f4": lambda: ReducedEngine("f4"), "linear": lambda: ReducedEngine("linear"),
                "ritz": lambda: ReducedEngine("ritz"), "exudyn": lambda: ExudynEngine(n, dt, estimate=False)}
-    maps = {(name, crit): m for name, make in engines.items() for crit, m in threshold(run, make, cells).items()}
+    maps = {}
+    for name, make in engines.items():     # cheap first: their k* guide the costly engines' scans
+        guides = [m for (other, _), m in maps.items() if other in GUIDES.get(name, ())]
+        maps.update({(name, crit): m for crit, m in threshold(run, make, cells, guides).items()})
     for (name, crit), m in maps.items():
         grid = [[m[(mr, mt)] for mr in run.plan.map_m_R] for mt in run.plan.map_m_T]
         label = f"Exudyn n_el = {n}, dtau = {dt:g}" if name == "exudyn" else name
-        run.save(figures.threshold_map(run.plan.map_m_R, run.plan.map_m_T, grid,
+        run.save(partial(figures.threshold_map, run.plan.map_m_R, run.plan.map_m_T, grid,
                                        f"Threshold $k^*$ by {crit.replace('_', ' ')} ({label})"),
                  f"threshold_map_{name}_{crit}", f"Threshold k* over (m_R, m_T), {label}: {CRITERIA[crit]}")
     rows = [{"m_R": mr, "m_T": mt, **{f"k_star_{name}_{crit}": m[(mr, mt)] for (name, crit), m in maps.items()},
              "tau_Dr": cf.rigid_lock(Case(1.0, m_T=mt, m_R=mr)).tau_D} for (mr, mt) in cells]
     run.table(rows, "threshold_map", "Threshold k* over the mass ratios",
-              {"definitions": CRITERIA, "search": "log-k scan, then bisection in log k", "exudyn": [n, dt]})
+              {"definitions": CRITERIA, "search": f"log-k scan (ritz, Exudyn: within {BRACKET:g}x of the k* of {GUIDES}), then bisection in log k", "exudyn": [n, dt]})
     return maps
 
 
@@ -387,7 +519,7 @@ def reproduce(out: str | Path, plan: Plan = FULL, *, workers: int | None = None,
     from .claims import claims, errata_consequences, one_mode_vs_full
 
     t0 = time.perf_counter()
-    run = Run(Path(out), plan, workers, Progress(stages=9, enabled=progress))
+    run = Run(Path(out), plan, workers, Progress(stages=10, enabled=progress))
     run.out.mkdir(parents=True, exist_ok=True)
     stage = run.progress.stage
     with run.progress:
@@ -414,6 +546,8 @@ def reproduce(out: str | Path, plan: Plan = FULL, *, workers: int | None = None,
                   {})
         stage("one mode against the full model")
         one_mode_vs_full(run)
+        stage(f"figures: drawing {len(run.figures)} (those whose data changed)")
+        run.render()
     elapsed = time.perf_counter() - t0
     index = run.out / "index.md"
     atomic_write(index, _index(run, rows, elapsed))

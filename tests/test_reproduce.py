@@ -71,12 +71,15 @@ def test_figure_data_are_the_engines_numbers(out):
 def test_rerun_reads_the_cache(out, capsys):
     import time
 
+    made = {name: (out / f"{name}.png").stat().st_mtime_ns for name in FIGURES}
     t = time.perf_counter()
     assert main(["reproduce", "--quick", "--out", str(out), "--workers", "1"]) == 0
     assert time.perf_counter() - t < 60
     # the progress display, not on a terminal here: one plain line per stage, every sweep point cached
     lines = capsys.readouterr().err.splitlines()
-    assert [line[:5] for line in lines] == [f"[{i}/9]" for i in range(1, 10)] and "\r" not in "".join(lines)
+    assert [line[:6] for line in lines] == [f"[{i}/10]"[:6] for i in range(1, 11)] and "\r" not in "".join(lines)
+    # the same data: no figure drawn again
+    assert {name: (out / f"{name}.png").stat().st_mtime_ns for name in FIGURES} == made
     runs = re.search(r"figs 5-6.*: (\d+) runs \((\d+) cached\)", lines[1])
     assert runs and runs[1] == runs[2] == str(len(QUICK.k_grid) * (5 + len(QUICK.exudyn)))
     row = rows(out / "threshold_map.csv")[0]
@@ -95,3 +98,32 @@ def test_threshold_criteria_follow_their_definitions(out):
         tau_Dr = float(r["tau_Dr"])
         as_row = lambda d: {"status": d.status.value, "w_lock": d.w_lock, "tau_D": d.tau_D, "info": d.info}  # noqa: E731
         assert beyond("deflection", as_row(above), tau_Dr) and not beyond("deflection", as_row(below), tau_Dr)
+
+
+def test_post_lock_runs_give_the_deployments_of_figs_5_6(out):
+    """Where fig 9's post-lock runs stand in for the deployments of figs 5-6, their tau_D and
+    w_lock are those of a deployment-only run (the same steps up to lock-up)."""
+    from boomdeploy.compare.engines import ExudynEngine
+
+    data = {float(r["k"]): r for r in rows(out / "figs5_6_data.csv")}
+    n, dt = QUICK.exudyn[-1]
+    for k in QUICK.k_moment:
+        d = ExudynEngine(n, dt, estimate=False)(Case(k))
+        assert float(data[k]["tau_D_exudyn"]) == pytest.approx(d.tau_D, rel=1e-9)   # the table keeps 10 digits
+        assert float(data[k]["w_lock_exudyn"]) == pytest.approx(d.w_lock, rel=1e-9)
+
+
+def test_guided_threshold_scan_finds_the_full_scans_k_star(tmp_path):
+    """The ritz map's scan, narrowed to the window around the f4 and linear k* (reproduce.GUIDES),
+    finds the k* of the whole scan in every cell and for both criteria, from fewer runs."""
+    from boomdeploy.compare.engines import ReducedEngine
+    from boomdeploy.compare.reproduce import Run, threshold
+
+    cells = [(m_R, m_T) for m_T in QUICK.map_m_T for m_R in QUICK.map_m_R]
+    guides = [m for name in ("f4", "linear")
+              for m in threshold(Run(tmp_path / "g", QUICK, 1), lambda n=name: ReducedEngine(n), cells).values()]
+    full, narrow = Run(tmp_path / "full", QUICK, 1), Run(tmp_path / "narrow", QUICK, 1)
+    whole = threshold(full, lambda: ReducedEngine("ritz"), cells)
+    guided = threshold(narrow, lambda: ReducedEngine("ritz"), cells, guides)
+    assert guided == whole
+    assert len(list((tmp_path / "narrow" / "cache").glob("*.json"))) < len(list((tmp_path / "full" / "cache").glob("*.json")))
