@@ -35,7 +35,7 @@ def timed(python: str, out: Path) -> tuple[float, float]:
     t = time.perf_counter()
     subprocess.run([python, "-m", "boomdeploy", "reproduce", "--out", str(out), "--workers", "2",
                     "--no-progress"],                   # both revisions' spelling of quiet
-                   check=True, stdout=subprocess.DEVNULL)
+                   check=True, stdout=subprocess.DEVNULL, cwd=out.parent)   # not a checkout: its own package
     wall = time.perf_counter() - t
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -59,7 +59,7 @@ def main():
     a = ap.parse_args()
     old_py = str(Path(a.old) / ".venv" / "bin" / "python")
     new_py = sys.executable
-    work = Path(tempfile.mkdtemp(prefix="bench_reproduce_"))
+    work = Path(tempfile.mkdtemp(prefix="bench_reproduce_")).resolve()
     res = {"old": [], "new": []}
     for i in range(a.repeats):
         for name, py in (("old", old_py), ("new", new_py)):      # interleaved: each pair sees the same load

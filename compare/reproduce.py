@@ -286,12 +286,12 @@ def do_figs56(run: Run, red, exu):
     run.save(partial(figures.curves_vs_k, "Fig. 5b  Deployment time: levels $f_1$..$f_4$", r"$\tau_D$", ks,
                                  {m: td[m] for m in ("f1", "f2", "f3", "f4")}, hline=rig),
              "fig5b_tau_D_levels", "Fig. 5b: tau_D against k for f1..f4 (f1 missing where it blows up)")
-    run.save(partial(figures.curves_vs_k, "Fig. 6a  Tip deflection at lock-up: exact, linear, $f_4$", r"$|w/L|$ at $\tau_D$",
-                                 ks, {m: wl[m] for m in ("linear", "f4")}, band=band_w,
+    run.save(partial(figures.curves_vs_k, "Fig. 6a  Tip deflection at lock-up: exact, linear, $f_4$",
+                     r"$|w/L|$ at $\tau_D$", ks, {m: wl[m] for m in ("linear", "f4")}, band=band_w,
                                  hline=(1.0, "w = L"), points=ref_points["w_lock"]), "fig6a_w_lock",
              "Fig. 6a: |w/L| at lock-up against k: Exudyn band, linear, f4")
-    run.save(partial(figures.curves_vs_k, "Fig. 6b  Tip deflection at lock-up: levels $f_1$..$f_4$", r"$|w/L|$ at $\tau_D$",
-                                 ks, {m: wl[m] for m in ("f1", "f2", "f3", "f4")}, logy=True),
+    run.save(partial(figures.curves_vs_k, "Fig. 6b  Tip deflection at lock-up: levels $f_1$..$f_4$",
+                     r"$|w/L|$ at $\tau_D$", ks, {m: wl[m] for m in ("f1", "f2", "f3", "f4")}, logy=True),
              "fig6b_w_lock_levels", "Fig. 6b: |w/L| at lock-up against k for f1..f4")
     w_exudyn = band_w_signed[3]
     rows = []
@@ -507,7 +507,9 @@ def do_threshold_map(run: Run):
     rows = [{"m_R": mr, "m_T": mt, **{f"k_star_{name}_{crit}": m[(mr, mt)] for (name, crit), m in maps.items()},
              "tau_Dr": cf.rigid_lock(Case(1.0, m_T=mt, m_R=mr)).tau_D} for (mr, mt) in cells]
     run.table(rows, "threshold_map", "Threshold k* over the mass ratios",
-              {"definitions": CRITERIA, "search": f"log-k scan (ritz, Exudyn: within {BRACKET:g}x of the k* of {GUIDES}), then bisection in log k", "exudyn": [n, dt]})
+              {"definitions": CRITERIA, "exudyn": [n, dt],
+               "search": f"log-k scan (ritz, Exudyn: the points within {BRACKET:g}x of the k* of {GUIDES}), "
+                         "then bisection in log k"})
     return maps
 
 

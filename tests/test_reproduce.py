@@ -126,4 +126,5 @@ def test_guided_threshold_scan_finds_the_full_scans_k_star(tmp_path):
     whole = threshold(full, lambda: ReducedEngine("ritz"), cells)
     guided = threshold(narrow, lambda: ReducedEngine("ritz"), cells, guides)
     assert guided == whole
-    assert len(list((tmp_path / "narrow" / "cache").glob("*.json"))) < len(list((tmp_path / "full" / "cache").glob("*.json")))
+    runs = {name: len(list((tmp_path / name / "cache").glob("*.json"))) for name in ("full", "narrow")}
+    assert runs["narrow"] < runs["full"]
