@@ -47,7 +47,10 @@ def execute(nb, cwd: Path):
     ``cwd``; its outputs are filled in.  Raises nbclient's CellExecutionError on a failing cell."""
     import nbclient
 
-    nbclient.NotebookClient(nb, kernel_name=KERNEL, timeout=CELL_TIMEOUT,
+    # shutdown "immediate": after the last cell the outputs are complete; the graceful shutdown of
+    # the kernel that displayed ipywidgets (notebook 05) waited ~5 min for it to exit (measured:
+    # 05 then took 3.2 s instead of ~300 s)
+    nbclient.NotebookClient(nb, kernel_name=KERNEL, timeout=CELL_TIMEOUT, shutdown_kernel="immediate",
                             resources={"metadata": {"path": str(cwd)}}).execute()
     return nb
 
