@@ -1,36 +1,16 @@
 """A small stand-in for the reference table (compare/reference.py, issue 11), for the tests only:
-the same fields, made here from two Exudyn resolutions (the error bar is their difference)."""
+ReferenceCase rows made here from two Exudyn resolutions (the error bar is their difference)."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
-from boomdeploy import Case, Caveat, Concern, Errors, Histories, Status
+from boomdeploy import Case, Caveat, Concern, Errors
 from boomdeploy.compare import get_engine
-
-
-@dataclass(frozen=True)
-class StandIn:
-    name: str
-    case: Case
-    post_lock_periods: float | None
-    status: Status
-    tau_D: float
-    w_lock: float
-    theta_dot_lock: float
-    v_lock: float
-    M_R_peak: float
-    errors: Errors
-    warnings: tuple[Caveat, ...] = ()
-    histories: Histories | None = field(default=None, compare=False)
-
-    @property
-    def fragile(self) -> bool:
-        return any(w.kind is Concern.FRAGILE_PASSAGE for w in self.warnings)
+from boomdeploy.compare.reference import ReferenceCase
 
 
 def make(name: str, case: Case, periods: float | None = 1.0, coarse="exudyn:n_el=8:dtau=2e-3",
-         fine="exudyn:n_el=16:dtau=1e-3", fragile: bool = False) -> StandIn:
+         fine="exudyn:n_el=16:dtau=1e-3", fragile: bool = False) -> ReferenceCase:
     a, b = (get_engine(w, post_lock_periods=periods)(case) for w in (coarse, fine))
     values = {q: getattr(b, q) for q in ("tau_D", "w_lock", "theta_dot_lock", "v_lock")}
     values["M_R_peak"] = b.post_lock.M_R_peak if b.post_lock else math.nan
@@ -38,4 +18,4 @@ def make(name: str, case: Case, periods: float | None = 1.0, coarse="exudyn:n_el
           "M_R_peak": a.post_lock.M_R_peak if a.post_lock else math.nan}
     errors = Errors(**{q: abs(values[q] - va[q]) for q in values}, method=f"|{fine} - {coarse}|")
     warnings = (Caveat(Concern.FRAGILE_PASSAGE, "stand-in: marked fragile"),) if fragile else ()
-    return StandIn(name, case, periods, b.status, errors=errors, warnings=warnings, histories=b.histories, **values)
+    return ReferenceCase(name, case, periods, b.status, errors=errors, warnings=warnings, histories=b.histories, **values)
