@@ -41,6 +41,12 @@ def _key(name: str, options: dict, version: str | None) -> str:
     return json.dumps({"engine": name, "options": options, "version": version}, sort_keys=True)
 
 
+def build_version(library: str, library_version: str | None) -> str:
+    """A built-in engine's version: the package, its source hash and the library that computes."""
+    v = stamp()
+    return f"{v['boomdeploy']}+{v['source']}+{library}{library_version}"
+
+
 @dataclass(frozen=True)
 class ReducedEngine:
     """One reduced level (boomdeploy.reduced; reduced/levels.py lists them); ``modes``: N of the
@@ -64,8 +70,7 @@ class ReducedEngine:
 
     @property
     def version(self) -> str:
-        v = stamp()
-        return f"{v['boomdeploy']}+{v['source']}+numba{v['numba']}"
+        return build_version("numba", stamp()["numba"])
 
     @property
     def key(self) -> str:
@@ -109,8 +114,7 @@ class ExudynEngine:
 
     @property
     def version(self) -> str:
-        v = stamp()
-        return f"{v['boomdeploy']}+{v['source']}+exudyn{v['exudyn']}"
+        return build_version("exudyn", stamp()["exudyn"])
 
     @property
     def key(self) -> str:

@@ -447,10 +447,9 @@ class MujocoEngine:
     def version(self) -> str:
         import mujoco
 
-        from ..provenance import stamp
+        from .engines import build_version
 
-        v = stamp()
-        return f"{v['boomdeploy']}+{v['source']}+mujoco{mujoco.__version__}"
+        return build_version("mujoco", mujoco.__version__)
 
     @property
     def key(self) -> str:

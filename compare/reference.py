@@ -64,11 +64,10 @@ class ReferenceEngine:
 
     @property
     def key(self) -> str:
-        from .engines import _key
+        from .engines import _key, build_version
 
-        v = stamp()
         return _key(self.name, {"post_lock_periods": self.post_lock_periods, "history_points": HISTORY_POINTS},
-                    f"{v['boomdeploy']}+{v['source']}+exudyn{v['exudyn']}")
+                    build_version("exudyn", stamp()["exudyn"]))
 
     def __call__(self, case: Case) -> Deployment:
         from dataclasses import replace
