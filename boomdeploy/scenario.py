@@ -358,13 +358,30 @@ class Scales:
             object.__setattr__(self, f.name, positive(f"{where}.{f.name}", getattr(self, f.name)))
 
 
+METHODS = ("generalized-alpha", "verlet")
+
+
 @dataclass(frozen=True)
 class Solver:
-    """The time integration: fixed step ``dt`` (None: end.time / 2000) and generalized-alpha's
-    ``spectral_radius`` rho_inf (0.8: the tuned default of the memo's runs, docs/models.md)."""
+    """The time integration: fixed step ``dt`` (None: end.time / 2000) and the ``method``:
+
+    - ``generalized-alpha`` (the default, every scenario): Exudyn's implicit index-3 solver with
+      ``spectral_radius`` rho_inf (0.8: the tuned default of the memo's runs, docs/models.md).  It
+      keeps linear momentum to round-off but angular momentum and energy only to its order
+      (second; measured in tests/test_scenario.py);
+    - ``verlet``: Exudyn's explicit velocity Verlet, a symplectic partitioned Runge-Kutta method,
+      which keeps every quadratic invariant of the form p' D q exactly (Hairer, Lubich & Wanner,
+      Geometric Numerical Integration, 2nd ed. 2006, sec. IV.2), so linear and angular momentum to
+      round-off, and the energy without drift (sec. IX.8).  This holds because every mass matrix
+      here is constant (cables, point masses, the planar hub) and every force is internal and
+      frame-indifferent.  It solves no constraints: each root pin becomes an isotropic spring as
+      stiff as one element of its boom (EA n_el / L), latches must be springs (or none), the hub
+      fixed or free, and dt below its stability limit (checked at the start, ``run.verlet_dt_limit``).
+      Dampers make it first order and no longer conservative."""
 
     dt: float | None = None
     spectral_radius: float = 0.8
+    method: str = "generalized-alpha"
 
     def check(self, where="solver"):
         if self.dt is not None:
@@ -373,6 +390,12 @@ class Solver:
         if not 0 <= rho <= 1:
             raise ParameterError(f"{where}.spectral_radius must be in [0, 1], got {rho}")
         object.__setattr__(self, "spectral_radius", rho)
+        if self.method not in METHODS:
+            raise ParameterError(f"{where}.method must be one of {', '.join(METHODS)}, got {self.method!r}")
+
+    @property
+    def explicit(self) -> bool:
+        return self.method == "verlet"
 
 
 @dataclass(frozen=True)
@@ -412,6 +435,14 @@ class Scenario:
         if not isinstance(self.solver, Solver):
             raise ParameterError(f"solver must be a Solver, got {self.solver!r}")
         self.solver.check()
+        if self.solver.explicit:
+            if not isinstance(self.hub, (FixedHub, FreeHub)):
+                raise ParameterError(f"solver.method = 'verlet' solves no constraints: the hub must be fixed or free, "
+                                     f"got {type(self.hub).__name__}")
+            for i, b in enumerate(booms):
+                if isinstance(b.latch, RigidLatch):
+                    raise ParameterError(f"boom[{i}].latch: solver.method = 'verlet' solves no constraints, so "
+                                         "a rigid latch cannot engage: use a SpringLatch or NoLatch")
         if self.dt >= self.end.time:
             raise ParameterError(f"solver.dt must be < end.time = {self.end.time:g}, got {self.dt:g}")
 

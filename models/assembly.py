@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import (CoordinateConstraint, MarkerBodyPosition, MarkerBodyRigid, MarkerNodeCoordinate,
+from exudyn.itemInterface import (CartesianSpringDamper, CoordinateConstraint, MarkerBodyPosition, MarkerBodyRigid, MarkerNodeCoordinate,
                                   MarkerNodePosition, MarkerNodeRigid, NodePoint2DSlope1, NodePointGround,
                                   NodeRigidBody2D, ObjectANCFCable2D, ObjectConnectorTorsionalSpringDamper,
                                   ObjectGenericODE2, ObjectGround, ObjectJointGeneric, ObjectJointRevolute2D,
@@ -44,6 +44,14 @@ _DIFF_STEP = 1e-6
 def axial_stiffness(b: S.Boom) -> float:
     """EA of boom b: its own, or DEFAULT_AXIAL_FACTOR EI / L^2."""
     return b.EA if b.EA is not None else DEFAULT_AXIAL_FACTOR * b.EI / b.length**2
+
+
+def pin_stiffness(b: S.Boom, explicit: bool) -> float | None:
+    """The root pin's isotropic spring stiffness when the solver solves no constraints (Solver
+    method 'verlet'), else None (a joint).  EA n_el / L, one element's axial stiffness: the pin
+    stretches as little as an element does (axial strain ~1e-6 in the memo's runs, build.AXIAL_STRAIN)
+    and adds no frequency above the cable's own axial ones, which already bound the stable step."""
+    return axial_stiffness(b) * b.n_el / b.length if explicit else None
 
 
 def _clean(x: float) -> float:
@@ -252,7 +260,7 @@ def assemble(sc: S.Scenario, spec=None) -> Model:
             for c, f in zip(hub_coords, (hub.x, hub.y, hub.angle)):
                 fix(c, offsetUserFunction=_offset(f))
     start = start_pose(hub)
-    booms = [_add_boom(mbs, i, b, start, hub, hub_body, hub_coords, hub_rigid, ground)
+    booms = [_add_boom(mbs, i, b, start, hub, hub_body, hub_coords, hub_rigid, ground, sc.solver.explicit)
              for i, b in enumerate(sc.booms)]
     hub_sensors = {} if hub_node is None else {
         name: _sensor(mbs, SensorNode, nodeNumber=hub_node, outputVariableType=o)
@@ -280,7 +288,7 @@ def start_pose(hub):
     return (np.array([f(0.0) for f in fs]), np.array([(f(h) - f(-h)) / (2 * h) for f in fs]))
 
 
-def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, hub_rigid, ground) -> BoomItems:
+def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, hub_rigid, ground, explicit) -> BoomItems:
     (x0, y0, phi0), _ = start
     d = b.direction
     dw = turned(d, phi0)                      # start direction in the world
@@ -297,7 +305,12 @@ def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, hub_rigid
         mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[-1]], massMatrix=M,
                                         stiffnessMatrix=np.zeros((4, 4)), dampingMatrix=np.zeros((4, 4))))
     turns = not isinstance(hub, (S.FixedHub, S.GuidedHub))
-    if turns and any(b.root):   # a root off the reference point of a turning hub: a revolute joint
+    k_pin = pin_stiffness(b, explicit)
+    if k_pin is not None:       # verlet solves no constraints: a stiff isotropic spring
+        mbs.AddObject(CartesianSpringDamper(markerNumbers=[
+            mbs.AddMarker(MarkerBodyPosition(bodyNumber=hub_body, localPosition=[b.root[0], b.root[1], 0.0])),
+            mbs.AddMarker(MarkerNodePosition(nodeNumber=nodes[0]))], stiffness=[k_pin, k_pin, 0.0], damping=[0.0] * 3))
+    elif turns and any(b.root):   # a root off the reference point of a turning hub: a revolute joint
         mbs.AddObject(ObjectJointRevolute2D(markerNumbers=[
             mbs.AddMarker(MarkerBodyPosition(bodyNumber=hub_body, localPosition=[b.root[0], b.root[1], 0.0])),
             mbs.AddMarker(MarkerNodePosition(nodeNumber=nodes[0]))]))

@@ -119,7 +119,12 @@ def _boom_nodes(model: A.Model, b: A.BoomItems, Q) -> np.ndarray:
     return np.asarray(b.refs)[None] + Q[:, idx]
 
 
-_GAUSS = np.polynomial.legendre.leggauss(5)
+def _gauss(n):
+    x, w = np.polynomial.legendre.leggauss(n)
+    return (x + 1) / 2, w / 2
+
+
+_GAUSS_AXIAL, _GAUSS_BENDING = _gauss(5), _gauss(3)
 
 
 def _hermite(xi, h):
@@ -144,13 +149,26 @@ def strain_energy(b: A.BoomItems, X) -> np.ndarray:
     EA eps^2/2, the centre line the cubic Hermite interpolation of the nodes' positions and slopes
     (the ANCF cable's own), kappa as Exudyn's (``_curvature``), eps = |r'| - 1 (5-point Gauss)."""
     h = b.boom.length / b.boom.n_el
-    xi, wts = (_GAUSS[0] + 1) / 2, _GAUSS[1] / 2
     EA, EI = A.axial_stiffness(b.boom), b.boom.EI
     U = np.zeros(len(X))
     for e in range(b.boom.n_el):
-        kappa, n1 = _curvature(X, e, xi, h)
-        U += h * ((0.5 * EI * kappa**2 + 0.5 * EA * (n1 - 1) ** 2) @ wts)
+        for (xi, wts), part in ((_GAUSS_AXIAL, "axial"), (_GAUSS_BENDING, "bending")):
+            kappa, n1 = _curvature(X, e, xi, h)
+            U += h * ((0.5 * EI * kappa**2 if part == "bending" else 0.5 * EA * (n1 - 1) ** 2) @ wts)
     return U
+
+
+def pin_energy(model: A.Model, b: A.BoomItems, X, hub) -> np.ndarray:
+    """Elastic energy of boom b's root pin per sample: k |root node - pin point on the hub|^2 / 2
+    where the pin is a spring (assembly.pin_stiffness; zero where it is a joint)."""
+    k = A.pin_stiffness(b.boom, model.scenario.solver.explicit)
+    if k is None:
+        return np.zeros(len(X))
+    c, s_ = np.cos(hub[:, 2]), np.sin(hub[:, 2])
+    rx, ry = b.boom.root
+    dx = X[:, 0, 0] - (hub[:, 0] + c * rx - s_ * ry)
+    dy = X[:, 0, 1] - (hub[:, 1] + s_ * rx + c * ry)
+    return 0.5 * k * (dx**2 + dy**2)
 
 
 def spring_energy(b: A.BoomItems, theta, locked) -> np.ndarray:
@@ -214,7 +232,7 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
         series[f"tip_x_hub[{k}]"], series[f"tip_y_hub[{k}]"] = c * tx + s_ * ty, -s_ * tx + c * ty
         series[f"M_root[{k}]"] = -b.sense * b.boom.EI * _curvature(X, 0, 0.0, b.boom.length / b.boom.n_el)[0][:, 0]
         series[f"M_latch[{k}]"] = np.full(N, math.nan)
-        strain += strain_energy(b, X)
+        strain += strain_energy(b, X) + pin_energy(model, b, X, hub)
         locked = stage >= locked_at.get(k, np.inf)
         spring += spring_energy(b, theta, locked)
     series["strain_energy"], series["spring_energy"] = strain, spring

@@ -65,7 +65,8 @@ def residual_floor(sc: S.Scenario) -> float:
 
 def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
              scenario: S.Scenario | None = None, from_rest: bool = False) -> exu.SimulationSettings:
-    """Generalized-alpha settings with fixed steps, no files, sensors recorded at every step.
+    """Generalized-alpha settings with fixed steps, no files, sensors recorded at every step
+    (velocity Verlet's instead where the scenario's solver says so, scenario.Solver).
 
     scenario: scales the Newton absolute tolerance to the residual's round-off floor (see
     ``residual_floor``); from_rest: the start of deployment, where the initial accelerations
@@ -85,6 +86,11 @@ def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
     ti.stepInformation = 0
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = not from_rest
+    if scenario is not None and scenario.solver.explicit:   # velocity Verlet: fixed steps, no Newton
+        ti.solverType = exu.DynamicSolverType.VelocityVerlet
+        ti.adaptiveStep = False
+        ti.explicit.computeEndOfStepAccelerations = True   # the sensors' accelerations belong to the step's end
+        return ss
     ti.newton.relativeTolerance = _NEWTON_RTOL
     ti.newton.absoluteTolerance = _NEWTON_ATOL if scenario is None else \
         max(_NEWTON_ATOL, _FLOOR_FACTOR * residual_floor(scenario))
@@ -131,12 +137,26 @@ class Sigint:
             signal.signal(signal.SIGINT, previous)
 
 
+@contextmanager
+def _console(on: bool):
+    """Exudyn's console output on or off while a solve runs: its velocity Verlet prints "still
+    under development" at every solve (the redone steps of a lock-up location are ~40 solves);
+    failures reach the caller through the solver's error string, not the console."""
+    before = exu.config.printToConsole
+    exu.config.printToConsole = before and on
+    try:
+        yield
+    finally:
+        exu.config.printToConsole = before
+
+
 def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
-    """Run Exudyn's implicit solver; RunFailure(SOLVER) when it breaks down, KeyboardInterrupt
+    """Run Exudyn's solver (implicit, or explicit as ``settings`` chose); RunFailure(SOLVER) when it breaks down, KeyboardInterrupt
     after it when Ctrl-C came during it (``sigint``: the count a post-step function reads)."""
     sigint = Sigint() if sigint is None else sigint
-    solver = exu.MainSolverImplicitSecondOrder()
-    with sigint.deferred():
+    explicit = ss.timeIntegration.solverType == exu.DynamicSolverType.VelocityVerlet
+    solver = exu.MainSolverExplicit() if explicit else exu.MainSolverImplicitSecondOrder()
+    with sigint.deferred(), _console(not explicit):
         try:
             ok = solver.SolveSystem(model.mbs, ss)
         except Exception as err:   # Exudyn raises on singular Jacobians and similar
@@ -425,6 +445,28 @@ def _set_pendulum_start_acceleration(model: A.Model) -> None:
         sd.SetODE2Coordinates_tt(a0.tolist(), configuration=c)
 
 
+VERLET_SAFETY = 1.0
+"""dt omega_max at most this with velocity Verlet, half its linear stability limit 2: omega_max is
+linearised at the start state, and the moving booms stiffen.  Measured on the unequal booms of
+tests/test_scenario.py on a free hub (omega_max = 1.06e4 at rest): the run blew up at
+dt omega_max = 2.13 and ran at 1.91."""
+
+
+def verlet_dt_limit(model: A.Model) -> float:
+    """The largest step velocity Verlet may take on ``model`` (VERLET_SAFETY / omega_max, the top
+    frequency of the system linearised at its current state)."""
+    M, K = (np.asarray(x) for x in model.mbs.ComputeLinearizedSystem(settings(1.0, 0.0, 1.0, 0.8))[:2])
+    omega2 = np.abs(np.linalg.eigvals(np.linalg.solve(M, K)))
+    return VERLET_SAFETY / math.sqrt(float(omega2.max()))
+
+
+def check_verlet_step(model: A.Model, dt: float) -> None:
+    limit = verlet_dt_limit(model)
+    if dt > limit:
+        raise ParameterError(f"solver.dt = {dt:.3g} is above velocity Verlet's stable step {limit:.3g} for this "
+                             f"scenario ({VERLET_SAFETY:g} / its highest frequency): use a smaller solver.dt")
+
+
 def start_state(model: A.Model):
     """(q, v) at t = 0: booms straight and at rest relative to the hub, the hub at its start pose
     (a prescribed hub: the functions' values and rates)."""
@@ -458,7 +500,10 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
     model.set_deployed(locked=False)
     q, v = start_state(model)
     model.set_initial(q, v)
-    _set_pendulum_start_acceleration(model)
+    if sc.solver.explicit:
+        check_verlet_step(model, dt)
+    else:
+        _set_pendulum_start_acceleration(model)
     locked = {b.index for b in model.booms if b.boom.clamped}
     stages, lockups = [], []
     info = {"reduced_steps": 0, "latch_energy_lost": 0.0, "kinetic_energy_lock": []}

@@ -1,5 +1,6 @@
 """Scenarios: validation, TOML, the memo's case as a scenario, and physics of general scenarios
 (coarse meshes, short runs)."""
+import dataclasses
 import math
 
 import exudyn as exu
@@ -270,10 +271,10 @@ def test_free_hub_angular_momentum_converges_with_the_step(monkeypatch):
 def test_free_hub_without_dampers_energy_drift_converges():
     """Unequal booms on a free hub, spring and torque drives, no dampers, no algorithmic
     dissipation (rho_inf = 1): kinetic + strain + spring energy - the torque drive's work, after
-    the first step (whose own error is the start accelerations'), drifts by O(dt) until the first
-    lock-up: measured 3.8e-2, 1.8e-2, 8.9e-3 at dt = 2e-3, 1e-3, 5e-4 (of a kinetic energy ~4).
-    On a guided hub the same balance holds to 1e-5 (test_cookbook.py); the first-order drift
-    comes with the hub's rotation (one boom on a free hub: 2.6e-3 relative at dt = 1e-3)."""
+    the first step (whose own error is the start accelerations'), drifts with generalized-alpha
+    until the first lock-up by 8.7e-3, 4.1e-3, 1.4e-3 at dt = 2e-3, 1e-3, 5e-4 (of a kinetic
+    energy ~4): the integrator's error, between first and second order at these steps.  Velocity
+    Verlet keeps it without drift (next test)."""
     from boomdeploy.models.outputs import simulate_scenario
 
     sc = unequal_on_free_hub()
@@ -338,3 +339,80 @@ def test_root_moment_is_exudyns_curvature():
                                                   [0.0, 0.0, 0.0], configuration=vis)
             assert series[f"M_root[{b.index}]"][k] == pytest.approx(-b.sense * b.boom.EI * np.ravel(kappa)[0],
                                                                     rel=1e-12, abs=1e-12)
+
+
+def verlet_free_hub(end, dt, latch=S.SpringLatch(30.0)):
+    sc = unequal_on_free_hub()
+    return S.Scenario(hub=sc.hub, booms=tuple(dataclasses.replace(b, latch=latch) for b in sc.booms),
+                      end=S.End(end), solver=S.Solver(dt=dt, method="verlet"))
+
+
+def test_verlet_keeps_momenta_to_round_off_through_every_lock_up():
+    """Solver method 'verlet' (symplectic, constant mass matrix, internal frame-indifferent forces:
+    scenario.Solver): unequal booms on a free hub, three drives, spring latches, the three booms
+    locking at different times; linear and angular momentum about the origin stay at their start
+    values (zero) to round-off relative to sqrt(2 E_kin J), J = sum of (boom + tip) mass L^2."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    sc = verlet_free_hub(1.2, 8e-5)
+    r = simulate_scenario(sc)
+    assert [x.boom for x in r.lockups] == [1, 2, 0]
+    s = r.series
+    scale = np.sqrt(2 * s["kinetic_energy"].max() * sum((b.mass + b.tip_mass) * b.length**2 for b in sc.booms))
+    assert abs(s["hub_angle"][-1]) > 0.5            # the hub turned
+    for q in ("P_x", "P_y", "H"):
+        assert np.max(np.abs(s[q])) < 1e-12 * scale, q
+
+
+def test_verlet_energy_error_is_bounded_and_second_order():
+    """Without dampers, kinetic + strain (the cable's own Gauss rules) + spring + root-pin energy -
+    the torque drive's work, until the first lock-up: with velocity Verlet its error has no drift
+    and falls 4x when dt halves (measured 1.3e-4, 3.1e-5 of the kinetic energy at dt = 1e-4,
+    5e-5 with VERLET_SAFETY raised)."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    err = []
+    for dt in (8e-5, 4e-5):
+        sc = verlet_free_hub(0.8, dt)
+        r = simulate_scenario(sc)
+        assert not r.lockups
+        s = r.series
+        E = s["kinetic_energy"] + s["strain_energy"] + s["spring_energy"] - sc.booms[2].drive.torque * s["theta[2]"]
+        err.append(np.max(np.abs(E - E[0])) / s["kinetic_energy"].max())
+    assert err[1] < 0.35 * err[0] and err[0] < 1e-3
+
+
+def test_verlet_agrees_with_generalized_alpha_on_the_memos_case():
+    """The memo's half model on a fixed hub (k = 1, m_T = 1, zeta = 0.02, n_el = 4): lock-up time
+    and tip deflection with the root pin a spring and velocity Verlet against the implicit model
+    with its joint.  Measured: tau_D 1.734835 / 1.734830 (generalized-alpha, dt 2.5e-4 / 1.25e-4)
+    and 1.734858 / 1.734861 (Verlet, dt 3e-5 / 1.5e-5); w_lock within 1e-6."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    base = memo_scenario(Case(k=1.0, m_T=1.0, zeta=0.02), n_el=4, tau_max=3.0)
+    booms = tuple(dataclasses.replace(b, latch=S.NoLatch()) for b in base.booms)
+    lock = {}
+    for method, dt in (("generalized-alpha", 2.5e-4), ("verlet", 3e-5)):
+        sc = S.Scenario(hub=base.hub, booms=booms, end=S.End(3.0, event="first-locked"),
+                        solver=S.Solver(dt=dt, method=method))
+        lock[method] = simulate_scenario(sc).lockups[0]
+    assert lock["verlet"].time == pytest.approx(lock["generalized-alpha"].time, abs=1e-4)
+    assert lock["verlet"].w == pytest.approx(lock["generalized-alpha"].w, abs=1e-4)
+
+
+@pytest.mark.parametrize("make, name", [
+    (lambda: verlet_free_hub(0.8, 8e-5, latch=S.RigidLatch()), r"boom\[0\]\.latch.*SpringLatch"),
+    (lambda: S.Scenario(hub=S.GuidedHub(mass=1.0), booms=(boom(),), end=S.End(1.0),
+                        solver=S.Solver(method="verlet")), r"hub must be fixed or free"),
+    (lambda: S.Solver(method="rk4").check(), r"solver\.method.*generalized-alpha, verlet"),
+])
+def test_verlet_refuses_what_it_cannot_solve(make, name):
+    with pytest.raises(ParameterError, match=name):
+        make()
+
+
+def test_verlet_refuses_an_unstable_step():
+    from boomdeploy.models.outputs import simulate_scenario
+
+    with pytest.raises(ParameterError, match=r"solver\.dt = 0\.001 is above velocity Verlet's stable step"):
+        simulate_scenario(verlet_free_hub(0.8, 1e-3))
