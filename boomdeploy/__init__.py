@@ -7,10 +7,11 @@ loaded on first use, so that the CLI answers ``--help`` and argument errors with
 """
 from .case import Case, ParameterError, SIBoom
 
-_RESULT = ("Caveat", "Concern", "Deployment", "Errors", "Failure", "Histories", "PostLock", "Status")
+_RESULT = ("Caveat", "Concern", "Deployment", "Errors", "Failure", "Histories", "PostLock", "Status",
+           "ScenarioResult", "LockUp", "Shape")
 
 __all__ = ["Case", "SIBoom", "ParameterError", "Deployment", "Histories", "PostLock", "Status", "Failure",
-           "Errors", "Caveat", "Concern"]
+           "Errors", "Caveat", "Concern", "ScenarioResult", "LockUp", "Shape"]
 
 
 def __getattr__(name: str):

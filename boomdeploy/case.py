@@ -108,12 +108,36 @@ class Case:
         return cls(k=d["k"], m_T=d["m_T"], m_R=float(d["m_R"]), zeta=d["zeta"])
 
 
+UNITS = ("time", "length", "rate", "moment", "energy", "force", "mass", "linear_momentum", "angular_momentum")
+"""The kinds of quantity a scale converts (an angle needs none)."""
+
+
+def unit(kind: str, time: float, length: float, moment: float) -> float:
+    """The size of one unit of ``kind`` in a unit system whose time, length and moment units are
+    given (the memo's: 1/omega_p, L, EI/L).  Energy is a moment (N m = J), force moment / length,
+    mass moment time^2 / length^2, linear momentum moment time / length, angular momentum moment
+    time, rate 1 / time.  Used by SIBoom and by a scenario's Scales, so both convert alike."""
+    units = {"time": time, "length": length, "rate": 1.0 / time, "moment": moment, "energy": moment,
+             "force": moment / length, "mass": moment * time**2 / length**2,
+             "linear_momentum": moment * time / length, "angular_momentum": moment * time}
+    if kind not in units:
+        raise ParameterError(f"unit kind must be one of {', '.join(UNITS)}, got {kind!r}")
+    return units[kind]
+
+
 @dataclass(frozen=True)
 class SIBoom:
     """One boom of the symmetric pair in SI units; ``case`` gives its nondimensional Case.
 
     EI [N m^2], L [m], m_boom [kg], m_tip [kg], m_hub_half [kg] (half the hub mass, inf for a
     fixed hub), kbar [N m/rad], c [N m s/rad].
+
+    The memo's nondimensional answers come back in SI through the unit system time 1/omega_p,
+    length L, moment EI/L (``unit``): ``si(x, kind)`` (and the named ones: seconds for tau,
+    metres for w/L, v/L or a position over L, radians_per_second for dtheta/dtau, newton_metres
+    for M_R, joules for an energy over EI/L, newtons for a force over EI/L^2) and
+    ``nondimensional(x, kind)`` the way back; ``scales`` is the same unit system as a scenario's
+    Scales, so an SI scenario's nondimensional outputs are the memo's (models.si_scenario).
     """
 
     EI: float
@@ -152,13 +176,48 @@ class SIBoom:
                     m_R=self.m_hub_half / self.m_boom,
                     zeta=self.c * self.omega_p / (2.0 * self.kbar))
 
+    def unit(self, kind: str) -> float:
+        """One nondimensional unit of ``kind`` in SI (time 1/omega_p, length L, moment EI/L)."""
+        return unit(kind, 1.0 / self.omega_p, self.L, self.moment_scale)
+
+    def si(self, x, kind: str):
+        """A nondimensional value (or array) of ``kind`` in SI units."""
+        return x * self.unit(kind)
+
+    def nondimensional(self, x, kind: str):
+        """An SI value (or array) of ``kind`` in the memo's units."""
+        return x / self.unit(kind)
+
     def seconds(self, tau):
         """Time in seconds for nondimensional time tau (eq 5)."""
-        return tau / self.omega_p
+        return self.si(tau, "time")
+
+    def metres(self, x):
+        """Metres for a length over L (w/L, v/L, a position)."""
+        return self.si(x, "length")
+
+    def radians_per_second(self, theta_dot):
+        """rad/s for a rate dtheta/dtau."""
+        return self.si(theta_dot, "rate")
 
     def newton_metres(self, M_R):
         """Root bending moment in N m for M_R / (EI/L)."""
-        return M_R * self.moment_scale
+        return self.si(M_R, "moment")
+
+    def joules(self, E):
+        """Joules for an energy over EI/L."""
+        return self.si(E, "energy")
+
+    def newtons(self, F):
+        """Newtons for a force over EI/L^2."""
+        return self.si(F, "force")
+
+    @property
+    def scales(self):
+        """The scenario Scales of this unit system (time 1/omega_p, length L, moment EI/L)."""
+        from .scenario import Scales   # scenario imports this module
+
+        return Scales(time=1.0 / self.omega_p, length=self.L, moment=self.moment_scale)
 
     @classmethod
     def from_case(cls, case: Case, EI: float, L: float, m_boom: float) -> "SIBoom":

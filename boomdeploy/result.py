@@ -1,4 +1,5 @@
-"""Result types shared by every engine (reduced levels, Exudyn, third-party adapters).
+"""Result types shared by every engine (reduced levels, Exudyn, third-party adapters), and those of
+a scenario's run (ScenarioResult, LockUp, Shape: computed by models/outputs.py).
 
 Words as in the memo: tau_D is the first tau with theta = pi/2, w_lock is w/L at tau_D (tip
 deflection in the root-tangent frame), M_R is the root bending moment over EI/L.
@@ -8,10 +9,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from enum import Enum
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .case import Case, ParameterError, positive
+
+if TYPE_CHECKING:
+    from .scenario import Scenario
 
 
 class Status(str, Enum):
@@ -219,3 +224,94 @@ class Deployment:
 def _num(x: float):
     """JSON has no nan: an absent value is written as null."""
     return None if x is None or not math.isfinite(x) else float(x)
+
+
+# --- a scenario's run (boomdeploy.scenario; computed by models/outputs.py) ------------------------
+
+@dataclass(frozen=True)
+class LockUp:
+    """Boom ``boom`` reached its lock angle relative to the hub at ``time``, turning at
+    ``theta_dot``, its tip deflection ``w`` (root frame, not over L)."""
+
+    boom: int
+    time: float
+    theta_dot: float
+    w: float
+
+
+KINDS = {"theta": None, "theta_dot": "rate", "w": "length", "tip_x_hub": "length", "tip_y_hub": "length",
+         "M_root": "moment", "M_latch": "moment", "hub_x": "length", "hub_y": "length", "hub_angle": None,
+         "kinetic_energy": "energy", "strain_energy": "energy", "spring_energy": "energy",
+         "P_x": "linear_momentum", "P_y": "linear_momentum", "H": "angular_momentum"}
+"""Every output of a scenario's run (models/outputs.py) by base name, with the kind of unit that
+makes it nondimensional (boomdeploy.case.unit; None: an angle)."""
+
+
+@dataclass(frozen=True, eq=False)
+class Shape:
+    """Node positions (x, y, world frame) of boom ``boom`` at time ``t``."""
+
+    t: float
+    boom: int
+    x: np.ndarray
+    y: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class ScenarioResult:
+    """A scenario's run: status, the lock-ups in order, histories on ``t`` (``stage``: 0 before the
+    first lock-up, 1 after it, ...; a lock-up instant appears at the end of one stage and the
+    start of the next), shapes, and the run's record (``info``)."""
+
+    scenario: Scenario
+    status: Status
+    reason: str
+    t: np.ndarray
+    stage: np.ndarray
+    series: dict
+    lockups: tuple = ()
+    shapes: tuple = ()
+    failure: Failure | None = None
+    info: dict = field(default_factory=dict)
+
+    def scale(self, name: str) -> float:
+        """One nondimensional unit of output ``name`` in the scenario's units (its Scales)."""
+        return self.scenario.scales.unit(KINDS[name.split("[")[0]])
+
+    def columns(self, nondimensional: bool = False) -> dict:
+        """{"t": ..., "stage": ..., name: ...} as arrays (nondimensional: over the Scales)."""
+        k = self.scenario.scales.time if nondimensional else 1.0
+        out = {"t": self.t / k, "stage": self.stage}
+        out.update({n: v / (self.scale(n) if nondimensional else 1.0) for n, v in self.series.items()})
+        return out
+
+    def to_frame(self, nondimensional: bool = False):
+        """The histories as a pandas DataFrame (pandas is optional: ``columns()`` needs none)."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("to_frame() needs pandas (pip install pandas); columns() gives the same "
+                              "arrays without it") from None
+        return pd.DataFrame(self.columns(nondimensional))
+
+    def summary(self, nondimensional: bool = False) -> dict:
+        """Per output its min, max, the times of both and its final value; the lock-ups; status."""
+        cols = self.columns(nondimensional)
+        t = cols.pop("t")
+        cols.pop("stage")
+        out = {}
+        for name, v in cols.items():
+            ok = np.isfinite(v)
+            if not ok.any():
+                out[name] = None
+                continue
+            i, j = np.flatnonzero(ok)[np.argmin(v[ok])], np.flatnonzero(ok)[np.argmax(v[ok])]
+            out[name] = {"min": float(v[i]), "t_min": float(t[i]), "max": float(v[j]), "t_max": float(t[j]),
+                         "final": float(v[ok][-1])}
+        k = self.scenario.scales.time if nondimensional else 1.0
+        return {"scenario": self.scenario.name, "status": self.status.value, "reason": self.reason,
+                "failure": None if self.failure is None else self.failure.value,
+                "lockups": [{"boom": x.boom, "t": float(x.time / k), "theta_dot": float(x.theta_dot * k),
+                             "w": float(x.w / (self.scenario.scales.length if nondimensional else 1.0))}
+                            for x in self.lockups],
+                "outputs": out, "info": {k_: v for k_, v in self.info.items() if not isinstance(v, list)}}

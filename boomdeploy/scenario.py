@@ -20,12 +20,15 @@ file holds) over the names listed in ``NAMES`` plus their variables, e.g.
 """
 from __future__ import annotations
 
+import inspect
 import math
 import tomllib
 from dataclasses import dataclass, field, fields
 from typing import Callable, Union
 
-from .case import ParameterError, nonnegative, positive, real
+import numpy as np
+
+from .case import ParameterError, nonnegative, positive, real, unit
 
 NAMES = {name: getattr(math, name) for name in
          ("pi", "e", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "exp",
@@ -70,13 +73,20 @@ class Expression:
                 out = eval(self._code, {"__builtins__": {}, **NAMES}, dict(zip(self.variables, values)))
             x = float(out)
         except Exception as err:   # a law's own failure: name the law and where it was evaluated
-            at = ", ".join(f"{n} = {v:.6g}" for n, v in zip(self.variables, values))
+            at = self._at(values)
             raise ParameterError(f"{self.where} = {self.describe()} failed at {at}: "
                                  f"{type(err).__name__}: {err}") from None
         if not math.isfinite(x):
-            at = ", ".join(f"{n} = {v:.6g}" for n, v in zip(self.variables, values))
-            raise ParameterError(f"{self.where} = {self.describe()} is {x} at {at}")
+            raise ParameterError(f"{self.where} = {self.describe()} is {x} at {self._at(values)}")
         return x
+
+    def _at(self, values) -> str:
+        return ", ".join(f"{n} = {v:.6g}" if isinstance(v, (int, float)) else f"{n} = {v!r}"
+                         for n, v in zip(self.variables, values))
+
+    def uses(self, name: str) -> bool:
+        """Whether the formula reads variable ``name`` (a function: whether it takes it)."""
+        return name in self.variables and (self._code is None or name in self._code.co_names)
 
     def describe(self) -> str:
         return repr(self.source) if isinstance(self.source, str) else getattr(self.source, "__name__", "function")
@@ -161,12 +171,40 @@ HUBS = {c.kind: c for c in (FixedHub, GuidedHub, FreeHub, PrescribedHub)}
 
 
 # --- root drives ------------------------------------------------------------------------------
+#
+# Every drive gives its torque ``torque_at(theta, theta_dot, t, state, lock_angle)`` in the theta
+# sense (the assembly runs SpringDrive as Exudyn's C++ connector, the others through torque_at in
+# Python) and its potential energy ``potential(theta, lock_angle)`` (zero for the drives that have
+# none: a torque's or a law's work is the user's to add).
+
+@dataclass(frozen=True)
+class BoomState:
+    """What a drive law may read of its own boom besides theta, theta_dot and t, in the scenario's
+    units, at the state where Exudyn evaluates the law (a Newton iterate of the current step):
+
+    - ``w``: tip deflection in the root frame (the memo's w, *not* over L: (r_tip - r_root) . e2,
+      e2 the normal of the root tangent, positive when the tip lags the root's rotation; the
+      outputs' ``w[i]``), ``w_dot`` its rate;
+    - ``M_root``: root bending moment EI kappa(0) in the theta sense (the outputs' ``M_root[i]``).
+    """
+
+    w: float = 0.0
+    w_dot: float = 0.0
+    M_root: float = 0.0
+
+
+REST = BoomState()
+"""The straight boom at rest relative to the hub (the start of every deployment)."""
+
+LAW_VARIABLES = ("theta", "theta_dot", "t", "w", "w_dot", "M_root")
+"""The names an expression law may use (BoomState's fields after theta, theta_dot, t)."""
+
 
 @dataclass(frozen=True)
 class SpringDrive:
     """Preloaded linear spring-damper: T = stiffness (neutral - theta) - damping theta_dot, with
     ``neutral`` the angle where the spring is relaxed (None: the lock angle, as in the memo).
-    The damping acts on the rate relative to the hub, also when a user law is not used."""
+    theta_dot is the rate relative to the hub."""
 
     stiffness: float
     damping: float = 0.0
@@ -179,6 +217,15 @@ class SpringDrive:
         if self.neutral is not None:
             object.__setattr__(self, "neutral", real(f"{where}.neutral", self.neutral))
 
+    def relaxed(self, lock_angle: float) -> float:
+        return lock_angle if self.neutral is None else self.neutral
+
+    def torque_at(self, theta, theta_dot, t, state, lock_angle):
+        return self.stiffness * (self.relaxed(lock_angle) - theta) - self.damping * theta_dot
+
+    def potential(self, theta, lock_angle):
+        return 0.5 * self.stiffness * (self.relaxed(lock_angle) - np.asarray(theta, dtype=float)) ** 2
+
 
 @dataclass(frozen=True)
 class TorqueDrive:
@@ -190,21 +237,117 @@ class TorqueDrive:
     def check(self, where):
         object.__setattr__(self, "torque", real(f"{where}.torque", self.torque))
 
+    def torque_at(self, theta, theta_dot, t, state, lock_angle):
+        return self.torque
+
+    def potential(self, theta, lock_angle):
+        return np.zeros_like(np.asarray(theta, dtype=float))
+
 
 @dataclass(frozen=True)
 class LawDrive:
-    """A user law T(theta, theta_dot, t) in the theta sense (any damping is part of the law).
+    """A user law in the theta sense: T = law(theta, theta_dot, t, state) - damping theta_dot.
 
-    Exudyn calls it inside every Newton iteration: it must be real and smooth (continuous first
+    theta and theta_dot are relative to the hub, t the scenario's time, ``state`` the boom's own
+    BoomState (w, w_dot, M_root), all in the scenario's units.  An expression string may use
+    theta, theta_dot, t, w, w_dot and M_root (``LAW_VARIABLES``); a Python function takes
+    (theta, theta_dot, t), or (theta, theta_dot, t, state) to read the BoomState.
+
+    The damping rule is explicit: ``damping`` acts on theta_dot on top of the law (0: the law has
+    all the damping it needs).  The memo's builder puts the Case's damper c = 2 zeta kbar there
+    (models.build.scenario_of), so ``Case.zeta`` counts with a spring law too.
+
+    Exudyn calls the law inside every Newton iteration: it must be real and smooth (continuous first
     derivatives) where Newton looks, which includes angles a little beyond the lock angle, so
     ``(pi/2 - theta)**1.5`` (complex past pi/2) is refused at run time with the law named;
-    ``abs(pi/2 - theta)**1.5`` or ``copysign(...)`` forms are what Newton needs."""
+    ``abs(pi/2 - theta)**1.5`` or ``copysign(...)`` forms are what Newton needs.  Exudyn's Jacobian
+    of the drive covers the root's coordinates only: a law that reads the BoomState is differentiated
+    in theta and theta_dot alone (a modified Newton), so keep its dependence on w gentle."""
 
     law: Union[str, Callable]
+    damping: float = 0.0
     kind = "law"
 
     def check(self, where):
-        _expression(self, "law", ("theta", "theta_dot", "t"), where)
+        if not isinstance(self.law, Expression):
+            variables = LAW_VARIABLES
+            if callable(self.law):
+                variables = ("theta", "theta_dot", "t", "state")[:4 if _takes_four(self.law) else 3]
+            object.__setattr__(self, "law", Expression(self.law, variables, f"{where}.law"))
+        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
+
+    @property
+    def uses_state(self) -> bool:
+        """Whether the law reads the BoomState (the assembly computes it only then)."""
+        return any(self.law.uses(n) for n in ("state",) + LAW_VARIABLES[3:])
+
+    def torque_at(self, theta, theta_dot, t, state=REST, lock_angle=None):
+        v = self.law.variables
+        if v[-1] == "state":
+            value = self.law(theta, theta_dot, t, state)
+        elif len(v) == 3:
+            value = self.law(theta, theta_dot, t)
+        else:
+            value = self.law(theta, theta_dot, t, state.w, state.w_dot, state.M_root)
+        return value - self.damping * theta_dot
+
+    def potential(self, theta, lock_angle):
+        return np.zeros_like(np.asarray(theta, dtype=float))
+
+
+def _takes_four(f) -> bool:
+    """Whether function f takes a fourth positional argument (the BoomState)."""
+    try:
+        params = inspect.signature(f).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    kinds = [p.kind for p in params]
+    if inspect.Parameter.VAR_POSITIONAL in kinds:
+        return False
+    return sum(k in (inspect.Parameter.POSITIONAL_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD) for k in kinds) >= 4
+
+
+@dataclass(frozen=True)
+class StopDrive:
+    """A one-sided stop at theta = ``angle``: no torque until the boom reaches it, then a stiff
+    contact that only pushes back (a penalty spring-damper; ``side`` +1: the stop holds
+    theta <= angle, the boom deploying into it; -1: theta >= angle).
+
+    With the penetration p = side (theta - angle) and a ramp s(p) = 0 (p <= 0), p^2 / (2 width)
+    (0 < p < width), p - width/2 (p >= width), the torque is T = -side max(0, stiffness s(p) +
+    damping s'(p) p_dot).  Why this form (what Newton needs): the spring force and its stiffness
+    are continuous in theta (s is C1, its stiffness grows from 0 to ``stiffness`` over ``width``
+    rad), the damper fades in with the same ramp s'(p) so that nothing jumps at first contact, and
+    the max() that keeps the contact from pulling, active only while the boom leaves the stop
+    faster than the spring pushes, is continuous with a corner in theta_dot alone.  At rest in the
+    stop under a torque T0 the boom sits at p = T0 / stiffness + width / 2 (for T0 >= stiffness
+    width / 2).  Its potential energy is stiffness S(p), S' = s."""
+
+    angle: float
+    stiffness: float
+    damping: float = 0.0
+    width: float = 1e-3
+    side: int = 1
+    kind = "stop"
+
+    def check(self, where):
+        object.__setattr__(self, "angle", real(f"{where}.angle", self.angle))
+        object.__setattr__(self, "stiffness", positive(f"{where}.stiffness", self.stiffness))
+        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
+        object.__setattr__(self, "width", positive(f"{where}.width", self.width))
+        if self.side not in (1, -1) or isinstance(self.side, bool):
+            raise ParameterError(f"{where}.side must be +1 (theta <= angle) or -1 (theta >= angle), got {self.side!r}")
+
+    def torque_at(self, theta, theta_dot, t=0.0, state=REST, lock_angle=None):
+        p, p_dot, d = self.side * (theta - self.angle), self.side * theta_dot, self.width
+        if p <= 0.0:
+            return 0.0
+        s, gate = (p * p / (2 * d), p / d) if p < d else (p - d / 2, 1.0)
+        return -self.side * max(0.0, self.stiffness * s + self.damping * gate * p_dot)
+
+    def potential(self, theta, lock_angle=None):
+        p, d = np.maximum(self.side * (np.asarray(theta, dtype=float) - self.angle), 0.0), self.width
+        return self.stiffness * np.where(p < d, p**3 / (6 * d), d**2 / 6 + (p - d) * p / 2)
 
 
 @dataclass(frozen=True)
@@ -216,9 +359,17 @@ class NoDrive:
     def check(self, where):
         pass
 
+    def torque_at(self, theta, theta_dot, t, state, lock_angle):
+        return 0.0
 
-Drive = Union[SpringDrive, TorqueDrive, LawDrive, NoDrive]
-DRIVES = {c.kind: c for c in (SpringDrive, TorqueDrive, LawDrive, NoDrive)}
+    def potential(self, theta, lock_angle):
+        return np.zeros_like(np.asarray(theta, dtype=float))
+
+
+Drive = Union[SpringDrive, TorqueDrive, LawDrive, StopDrive, NoDrive]
+DRIVES = {c.kind: c for c in (SpringDrive, TorqueDrive, LawDrive, StopDrive, NoDrive)}
+"""A boom's ``drive`` is one of these or a tuple of them, whose torques add (e.g. a torque drive and
+a stop)."""
 
 
 # --- latches ----------------------------------------------------------------------------------
@@ -284,7 +435,7 @@ class Boom:
     root: tuple = (0.0, 0.0)
     direction: tuple = (0.0, 1.0)
     sense: int = -1
-    drive: Drive = field(default_factory=NoDrive)
+    drive: Union[Drive, tuple] = field(default_factory=NoDrive)
     lock_angle: float = math.pi / 2
     latch: Latch = field(default_factory=RigidLatch)
     n_el: int = 16
@@ -309,12 +460,31 @@ class Boom:
             raise ParameterError(f"{where}.n_el must be an integer >= 1, got {self.n_el!r}")
         if not isinstance(self.name, str):
             raise ParameterError(f"{where}.name must be a string, got {self.name!r}")
-        for part, kinds in (("drive", DRIVES), ("latch", LATCHES)):
-            value = getattr(self, part)
+        if isinstance(self.drive, (list, tuple)):
+            if not self.drive:
+                raise ParameterError(f"{where}.drive must be a drive or a non-empty tuple of drives (none: NoDrive())")
+            object.__setattr__(self, "drive", tuple(self.drive))
+            parts = [(f"drive[{j}]", d, DRIVES) for j, d in enumerate(self.drive)]
+        else:
+            parts = [("drive", self.drive, DRIVES)]
+        for part, value, kinds in parts + [("latch", self.latch, LATCHES)]:
             if type(value) not in kinds.values():
                 raise ParameterError(f"{where}.{part} must be one of {', '.join(c.__name__ for c in kinds.values())}, "
                                      f"got {value!r}")
             value.check(f"{where}.{part}")
+
+    @property
+    def drives(self) -> tuple:
+        """The root drives, whose torques add (one drive: a tuple of one)."""
+        return self.drive if isinstance(self.drive, tuple) else (self.drive,)
+
+    def drive_torque(self, theta, theta_dot, t, state=REST) -> float:
+        """The sum of the drives' torques (theta sense)."""
+        return sum(d.torque_at(theta, theta_dot, t, state, self.lock_angle) for d in self.drives)
+
+    def drive_potential(self, theta):
+        """The drives' potential energy at theta (an array for an array)."""
+        return sum(d.potential(theta, self.lock_angle) for d in self.drives)
 
     @property
     def mass(self) -> float:
@@ -347,7 +517,9 @@ class End:
 
 @dataclass(frozen=True)
 class Scales:
-    """Units of the nondimensional outputs: time (e.g. 1/omega_p), length (L), moment (EI/L)."""
+    """Units of the nondimensional outputs: time (e.g. 1/omega_p), length (L), moment (EI/L);
+    the others follow (``unit``: energy as moment, momenta, force, rate; case.unit), as in
+    SIBoom (whose ``scales`` are the memo's)."""
 
     time: float = 1.0
     length: float = 1.0
@@ -356,6 +528,10 @@ class Scales:
     def check(self, where="scales"):
         for f in fields(self):
             object.__setattr__(self, f.name, positive(f"{where}.{f.name}", getattr(self, f.name)))
+
+    def unit(self, kind: str | None) -> float:
+        """One nondimensional unit of ``kind`` (None: an angle, 1) in the scenario's units."""
+        return 1.0 if kind is None else unit(kind, self.time, self.length, self.moment)
 
 
 METHODS = ("generalized-alpha", "verlet")
@@ -479,7 +655,9 @@ def from_dict(d: dict) -> Scenario:
     booms = []
     for i, b in enumerate(d["boom"] if isinstance(d["boom"], list) else [d["boom"]]):
         b = dict(b)
-        if "drive" in b:
+        if isinstance(b.get("drive"), list):   # drives in parallel: [[boom.drive]] tables
+            b["drive"] = tuple(_table(None, x, f"boom[{i}].drive[{j}]", DRIVES) for j, x in enumerate(b["drive"]))
+        elif "drive" in b:
             b["drive"] = _table(None, b["drive"], f"boom[{i}].drive", DRIVES)
         if "latch" in b:
             b["latch"] = _table(None, b["latch"], f"boom[{i}].latch", LATCHES)
@@ -519,6 +697,8 @@ def to_dict(s: Scenario) -> dict:
                 value = value.source
             elif hasattr(value, "check"):
                 value = table(value, f"{where}.{f.name}")
+            elif isinstance(value, tuple) and value and hasattr(value[0], "check"):
+                value = [table(x, f"{where}.{f.name}[{j}]") for j, x in enumerate(value)]
             elif isinstance(value, tuple):
                 value = list(value)
             if value is not None:
@@ -553,7 +733,7 @@ def dumps(s: Scenario) -> str:
         lines.append(header)
         subtables = []
         for k, v in table.items():
-            if isinstance(v, dict):
+            if isinstance(v, dict) or (isinstance(v, list) and v and isinstance(v[0], dict)):
                 subtables.append((k, v))
             else:
                 lines.append(f"{k} = {_value(v)}")
@@ -564,7 +744,8 @@ def dumps(s: Scenario) -> str:
         emit(f"[{key}]", d[key])
     for b in d["boom"]:
         for k, v in emit("[[boom]]", b):
-            emit(f"[boom.{k}]", v)
+            for x in v if isinstance(v, list) else [v]:
+                emit(f"[[boom.{k}]]" if isinstance(v, list) else f"[boom.{k}]", x)
     return "\n".join(lines)
 
 

@@ -78,20 +78,57 @@ def frame(d) -> np.ndarray:
 
 
 class LawCall:
-    """A root-drive law as Exudyn's torque user function.  Exudyn turns an exception raised in a
-    user function into a failed solve; so the law's own error (a ParameterError naming the law)
-    is kept in ``error`` and raised by the runner once Exudyn returns."""
+    """A root drive computed in Python (torque, law, stop) as Exudyn's torque user function.
+    Exudyn turns an exception raised in a user function into a failed solve; so the law's own
+    error (a ParameterError naming the law) is kept in ``error`` and raised by the runner once
+    Exudyn returns.  A law that reads the boom's state gets it from the current configuration
+    (the Newton iterate), computed by ``boom_state`` once ``items`` is set."""
 
-    def __init__(self, law, lock_angle: float, sense: int):
-        self.law, self.lock_angle, self.sense, self.error = law, lock_angle, sense, None
+    def __init__(self, drive, lock_angle: float, sense: int):
+        self.drive, self.lock_angle, self.sense, self.error = drive, lock_angle, sense, None
+        self.items = None
+        self.with_state = isinstance(drive, S.LawDrive) and drive.uses_state
 
     def __call__(self, mbs, t, itemIndex, rotation, angularVelocity, stiffness, damping, offset):
         theta, theta_dot = self.lock_angle + self.sense * rotation, self.sense * angularVelocity
         try:
-            return -self.sense * self.law(theta, theta_dot, t)
+            state = S.REST
+            if self.with_state:
+                sd = mbs.systemData
+                cur = exu.ConfigurationType.Current
+                state = boom_state(self.items, sd.GetODE2Coordinates(configuration=cur),
+                                   sd.GetODE2Coordinates_t(configuration=cur))
+            return -self.sense * self.drive.torque_at(theta, theta_dot, t, state, self.lock_angle)
         except ParameterError as err:
             self.error = self.error or err
             raise
+
+
+def boom_state(b: "BoomItems", q, v) -> S.BoomState:
+    """The BoomState of boom b at coordinates q and rates v (displacements from the reference):
+    w and w_dot from the root and tip nodes (as ``tip_deflection``: e1 is the root slope's
+    direction), M_root = -sense EI kappa(0) with kappa = r' x r'' / |r'|^2 of the first element's
+    cubic Hermite centre line at the root, r'' = (6 (r1 - r0) / h - 4 r0' - 2 r1') / h."""
+    i0, i1, it = b.ltg[0], b.ltg[1], b.ltg[-1]
+    R0, R1, RT = b.refs[0], b.refs[1], b.refs[-1]
+    x0, y0, sx, sy = (R0[k] + q[i0[k]] for k in range(4))
+    sx1, sy1 = R1[2] + q[i1[2]], R1[3] + q[i1[3]]
+    dx, dy = RT[0] + q[it[0]] - x0, RT[1] + q[it[1]] - y0
+    vdx, vdy = v[it[0]] - v[i0[0]], v[it[1]] - v[i0[1]]
+    vsx, vsy = v[i0[2]], v[i0[3]]
+    n2 = sx * sx + sy * sy
+    n = math.sqrt(n2)
+    e1x, e1y = sx / n, sy / n
+    phi_dot = (sx * vsy - sy * vsx) / n2          # rate of the root slope's angle
+    # w = -sense e2 . d with e2 = rot90(e1); e2' = -phi' e1
+    w = -b.sense * (-e1y * dx + e1x * dy)
+    w_dot = -b.sense * (-e1y * vdx + e1x * vdy - phi_dot * (e1x * dx + e1y * dy))
+    h = b.boom.length / b.boom.n_el
+    x1, y1 = R1[0] + q[i1[0]], R1[1] + q[i1[1]]
+    rxx = (6 * (x1 - x0) / h - 4 * sx - 2 * sx1) / h
+    ryy = (6 * (y1 - y0) / h - 4 * sy - 2 * sy1) / h
+    M_root = -b.sense * b.boom.EI * (sx * ryy - sy * rxx) / n2
+    return S.BoomState(w=w, w_dot=w_dot, M_root=M_root)
 
 
 @dataclass
@@ -104,12 +141,13 @@ class BoomItems:
     lock_direction: tuple # direction at lock-up in the hub frame (unit)
     nodes: list
     elements: list
-    drive: int | None     # drive connector (None: no drive)
+    drives: list          # drive connectors (one per drive but NoDrive)
     lock: int | None      # latch object (None: NoLatch)
-    law: LawCall | None
+    laws: list            # the LawCalls of the drives computed in Python
     refs: list            # reference coordinates of the nodes (x, y, slope_x, slope_y)
     dref: tuple           # direction of the reference configuration (world)
     sensors: dict         # name -> sensor number (stored internally, every step of a solve)
+    ltg: list = None      # ODE2 indices of each node (x, y, slope_x, slope_y), set after Assemble
 
     @property
     def sense(self) -> int:
@@ -202,8 +240,8 @@ class Model:
         """Boom b deploying (drive on, latch off) or locked (latch on; drive off unless NoLatch)."""
         if b.lock is not None:
             self.mbs.SetObjectParameter(b.lock, "activeConnector", locked)
-        if b.drive is not None:
-            self.mbs.SetObjectParameter(b.drive, "activeConnector", not locked or b.lock is None)
+        for drive in b.drives:
+            self.mbs.SetObjectParameter(drive, "activeConnector", not locked or b.lock is None)
 
     def set_deployed(self, locked: bool) -> None:
         for b in self.booms:
@@ -212,8 +250,9 @@ class Model:
     def law_error(self) -> ParameterError | None:
         """The first error a drive law raised inside Exudyn (None: none)."""
         for b in self.booms:
-            if b.law is not None and b.law.error is not None:
-                return b.law.error
+            for law in b.laws:
+                if law.error is not None:
+                    return law.error
         return None
 
 
@@ -266,6 +305,8 @@ def assemble(sc: S.Scenario, spec=None) -> Model:
         name: _sensor(mbs, SensorNode, nodeNumber=hub_node, outputVariableType=o)
         for name, o in (("pose", exu.OutputVariableType.Coordinates), ("rate", exu.OutputVariableType.Coordinates_t))}
     mbs.Assemble()
+    for b in booms:
+        b.ltg = [np.asarray(mbs.systemData.GetNodeLTGODE2(n)) for n in b.nodes]
     return Model(scenario=sc, SC=SC, mbs=mbs, booms=booms, hub_node=hub_node, hub_sensors=hub_sensors, spec=spec)
 
 
@@ -321,19 +362,17 @@ def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, hub_rigid
     root = mbs.AddMarker(MarkerNodeRigid(nodeNumber=nodes[0]))
     lock_dir = turned(d, b.lock_angle, b.sense)
     R = frame(lock_dir)
-    drive, law = None, None
-    dr = b.drive
-    if isinstance(dr, S.SpringDrive):
-        neutral = b.lock_angle if dr.neutral is None else dr.neutral
-        drive = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-            markerNumbers=[hub_rigid, root], rotationMarker0=R, stiffness=dr.stiffness, damping=dr.damping,
-            offset=b.sense * (neutral - b.lock_angle)))
-    elif isinstance(dr, (S.TorqueDrive, S.LawDrive)):
-        f = dr.law if isinstance(dr, S.LawDrive) else (lambda theta, theta_dot, t, T=dr.torque: T)
-        law = LawCall(f, b.lock_angle, b.sense)
-        drive = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-            markerNumbers=[hub_rigid, root], rotationMarker0=R, stiffness=0.0, damping=0.0,
-            springTorqueUserFunction=law))
+    drives, laws = [], []
+    for dr in b.drives:
+        if isinstance(dr, S.SpringDrive):   # Exudyn's C++ connector
+            drives.append(mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
+                markerNumbers=[hub_rigid, root], rotationMarker0=R, stiffness=dr.stiffness, damping=dr.damping,
+                offset=b.sense * (dr.relaxed(b.lock_angle) - b.lock_angle))))
+        elif not isinstance(dr, S.NoDrive):  # torque, law, stop: the drive's torque_at in Python
+            laws.append(LawCall(dr, b.lock_angle, b.sense))
+            drives.append(mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
+                markerNumbers=[hub_rigid, root], rotationMarker0=R, stiffness=0.0, damping=0.0,
+                springTorqueUserFunction=laws[-1])))
     lock = None
     if isinstance(b.latch, S.RigidLatch):
         lock = mbs.AddObject(ObjectJointGeneric(markerNumbers=[hub_rigid, root], rotationMarker0=R,
@@ -351,5 +390,7 @@ def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, hub_rigid
     if lock is not None:
         sensors["lock"] = _sensor(mbs, SensorObject, objectNumber=lock, outputVariableType=Out.TorqueLocal)
     items = BoomItems(index=index, boom=b, direction=d, lock_direction=lock_dir, nodes=nodes, elements=elements,
-                      drive=drive, lock=lock, law=law, refs=refs, dref=dw, sensors=sensors)
+                      drives=drives, lock=lock, laws=laws, refs=refs, dref=dw, sensors=sensors)
+    for law in laws:
+        law.items = items
     return items

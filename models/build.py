@@ -68,7 +68,9 @@ class Spec:
 
     spring_law: None for the memo's linear spring-damper (Exudyn's C++ connector), else a
     function T(theta, theta_dot) -> moment in the theta sense, called by Exudyn inside every
-    Newton iteration (slower; for user scenarios).
+    Newton iteration (slower; for user scenarios).  The case's root damper acts on top of it:
+    the drive is T(theta, theta_dot) - c theta_dot with c = 2 zeta kbar (units.c), so a law
+    that holds its own damping goes with zeta = 0 (scenario.LawDrive's damping rule).
     """
 
     units: Units
@@ -156,7 +158,7 @@ def scenario_of(s: Spec, tau_max: float = 10.0) -> S.Scenario:
         def spring_law(theta, theta_dot, t):
             return law(theta, theta_dot)
         spring_law.__name__ = getattr(law, "__name__", "spring_law")
-        drive = S.LawDrive(law=spring_law)
+        drive = S.LawDrive(law=spring_law, damping=u.c)
     latch = S.RigidLatch() if s.latch.rigid else S.SpringLatch(s.latch.stiffness, s.latch.damping)
     boom = S.Boom(length=u.L, EI=u.EI, mass_per_length=u.m_boom / u.L, tip_mass=u.m_tip,
                   EA=s.axial_factor * u.EI / u.L**2, direction=(0.0, 1.0), sense=-1, drive=drive,

@@ -14,104 +14,25 @@ Histories (one value per step, every stage; names with the boom's index in brack
 - ``kinetic_energy``, ``P_x``, ``P_y`` (linear momentum), ``H`` (angular momentum about the
   origin): u^T M v with u the whole system's rigid motions (M is constant for these elements);
   ``strain_energy`` of the booms (bending EI kappa^2/2 and axial EA eps^2/2 over the cubic
-  Hermite centre line, Gauss quadrature; kappa = r' x r'' / |r'|^2 as Exudyn's) and ``spring_energy`` of the active drive springs and
-  spring latches (torque drives and laws have no potential: their work is the user's to add).
+  Hermite centre line, Gauss quadrature; kappa = r' x r'' / |r'|^2 as Exudyn's) and ``spring_energy`` of the active drive springs, stops
+  and spring latches (torque drives and laws have no potential: their work is the user's to add).
 
 Shapes: node positions of every boom at requested instants (the nearest step).
 Nondimensional values divide by the scenario's Scales (time, length, moment; energy as moment).
+The result types (ScenarioResult, Shape, LockUp) live in boomdeploy.result, the shared home.
 """
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
-
 import numpy as np
 
 from boomdeploy import scenario as S
 from boomdeploy.case import ParameterError
-from boomdeploy.result import Failure, RunFailure, Status
+from boomdeploy.result import KINDS, Failure, RunFailure, ScenarioResult, Shape, Status
 
 from . import assembly as A
 from . import run as R
-
-KINDS = {"theta": None, "theta_dot": "rate", "w": "length", "tip_x_hub": "length", "tip_y_hub": "length",
-         "M_root": "moment", "M_latch": "moment", "hub_x": "length", "hub_y": "length", "hub_angle": None,
-         "kinetic_energy": "moment", "strain_energy": "moment", "spring_energy": "moment", "P_x": "linear_momentum", "P_y": "linear_momentum", "H": "angular_momentum"}
-"""Every output's base name and the kind of scale that makes it nondimensional."""
-
-
-@dataclass(frozen=True, eq=False)
-class Shape:
-    """Node positions (x, y, world frame) of boom ``boom`` at time ``t``."""
-
-    t: float
-    boom: int
-    x: np.ndarray
-    y: np.ndarray
-
-
-@dataclass(frozen=True, eq=False)
-class ScenarioResult:
-    """A scenario's run: status, the lock-ups in order, histories on ``t`` (``stage``: 0 before the
-    first lock-up, 1 after it, ...; a lock-up instant appears at the end of one stage and the
-    start of the next), shapes, and the run's record (``info``)."""
-
-    scenario: S.Scenario
-    status: Status
-    reason: str
-    t: np.ndarray
-    stage: np.ndarray
-    series: dict
-    lockups: tuple = ()
-    shapes: tuple = ()
-    failure: Failure | None = None
-    info: dict = field(default_factory=dict)
-
-    def scale(self, name: str) -> float:
-        sc = self.scenario.scales
-        kind = KINDS[name.split("[")[0]]
-        return {None: 1.0, "rate": 1.0 / sc.time, "length": sc.length, "moment": sc.moment,
-                "linear_momentum": sc.moment * sc.time / sc.length, "angular_momentum": sc.moment * sc.time}[kind]
-
-    def columns(self, nondimensional: bool = False) -> dict:
-        """{"t": ..., "stage": ..., name: ...} as arrays (nondimensional: over the Scales)."""
-        k = self.scenario.scales.time if nondimensional else 1.0
-        out = {"t": self.t / k, "stage": self.stage}
-        out.update({n: v / (self.scale(n) if nondimensional else 1.0) for n, v in self.series.items()})
-        return out
-
-    def to_frame(self, nondimensional: bool = False):
-        """The histories as a pandas DataFrame (pandas is optional: ``columns()`` needs none)."""
-        try:
-            import pandas as pd
-        except ImportError:
-            raise ImportError("to_frame() needs pandas (pip install pandas); columns() gives the same "
-                              "arrays without it") from None
-        return pd.DataFrame(self.columns(nondimensional))
-
-    def summary(self, nondimensional: bool = False) -> dict:
-        """Per output its min, max, the times of both and its final value; the lock-ups; status."""
-        cols = self.columns(nondimensional)
-        t = cols.pop("t")
-        cols.pop("stage")
-        out = {}
-        for name, v in cols.items():
-            ok = np.isfinite(v)
-            if not ok.any():
-                out[name] = None
-                continue
-            i, j = np.flatnonzero(ok)[np.argmin(v[ok])], np.flatnonzero(ok)[np.argmax(v[ok])]
-            out[name] = {"min": float(v[i]), "t_min": float(t[i]), "max": float(v[j]), "t_max": float(t[j]),
-                         "final": float(v[ok][-1])}
-        k = self.scenario.scales.time if nondimensional else 1.0
-        return {"scenario": self.scenario.name, "status": self.status.value, "reason": self.reason,
-                "failure": None if self.failure is None else self.failure.value,
-                "lockups": [{"boom": x.boom, "t": float(x.time / k), "theta_dot": float(x.theta_dot * k),
-                             "w": float(x.w / (self.scenario.scales.length if nondimensional else 1.0))}
-                            for x in self.lockups],
-                "outputs": out, "info": {k_: v for k_, v in self.info.items() if not isinstance(v, list)}}
-
 
 def _boom_nodes(model: A.Model, b: A.BoomItems, Q) -> np.ndarray:
     """Absolute node coordinates (x, y, slope_x, slope_y) of boom b: samples x nodes x 4."""
@@ -172,17 +93,13 @@ def pin_energy(model: A.Model, b: A.BoomItems, X, hub) -> np.ndarray:
 
 
 def spring_energy(b: A.BoomItems, theta, locked) -> np.ndarray:
-    """Energy of boom b's active root spring per sample (``locked``: bool per sample): the drive
-    spring before lock-up (or with NoLatch), the spring latch after it."""
-    drive, latch = b.boom.drive, b.boom.latch
-    out = np.zeros(len(theta))
-    if isinstance(latch, S.SpringLatch):
-        out = np.where(locked, 0.5 * latch.stiffness * (theta - b.boom.lock_angle) ** 2, out)
-    if isinstance(drive, S.SpringDrive):
-        neutral = b.boom.lock_angle if drive.neutral is None else drive.neutral
-        on = ~locked | isinstance(latch, S.NoLatch)
-        out = np.where(on, 0.5 * drive.stiffness * (neutral - theta) ** 2, out)
-    return out
+    """Energy of boom b's active root springs per sample (``locked``: bool per sample): the drives'
+    potentials (spring, stop) before lock-up (or with NoLatch), the spring latch after it."""
+    drive, latch = b.boom.drive_potential(theta), np.zeros(len(theta))
+    if isinstance(b.boom.latch, S.SpringLatch):
+        latch = 0.5 * b.boom.latch.stiffness * (theta - b.boom.lock_angle) ** 2
+    on = ~locked | isinstance(b.boom.latch, S.NoLatch)
+    return np.where(on, drive, latch)
 
 
 def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
@@ -268,10 +185,13 @@ def shapes(model: A.Model, states: list, at) -> tuple:
     return tuple(out)
 
 
-def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WALL_LIMIT) -> ScenarioResult:
+def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WALL_LIMIT,
+                      on_step=None) -> ScenarioResult:
     """Run scenario ``sc`` (its solver settings and end) and return its outputs; a breakdown is
     Status.FAILED with its Failure and what was computed before it, a scenario with an end
-    event that never came is NO_LOCKUP.  A failing drive law is bad input: ParameterError."""
+    event that never came is NO_LOCKUP.  A failing drive law is bad input: ParameterError.
+    on_step: the user's post-step function ``on_step(mbs, t)``, called after every step the run
+    keeps; False ends the run there (``run.run_stages``)."""
     if not isinstance(sc, S.Scenario):
         raise ParameterError(f"scenario must be a boomdeploy.scenario.Scenario, got {sc!r}")
     R.positive("wall_limit", wall_limit)
@@ -281,7 +201,7 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
     states = []
     failure, reason = None, ""
     try:
-        run = R.run_stages(model, deadline=start + wall_limit, states=states)
+        run = R.run_stages(model, deadline=start + wall_limit, states=states, on_step=on_step)
     except RunFailure as err:
         run, failure, reason = err.partial, err.failure, err.reason
     locked_at = {b.index: 0 for b in model.booms if b.boom.clamped}
@@ -298,10 +218,11 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
         clamped = sum(b.clamped for b in sc.booms)
         all_locked = clamped + len(run.lockups) == len(sc.booms)
         status = Status.LOCKED if all_locked else Status.NO_LOCKUP
+        end = f"at t = {t[-1]:g} (stopped by on_step)" if run.ended == "stopped" else f"at t = {sc.end.time:g}"
         reason = (f"{len(run.lockups)} lock-up(s)" + (f", first at t = {run.lockups[0].time:.12g}" if run.lockups else "")
                   + (f", {clamped} boom(s) clamped from the start" if clamped else "")
                   + ("" if all_locked else f"; {len(sc.booms) - clamped - len(run.lockups)} boom(s) still deploying "
-                     f"at t = {sc.end.time:g}"))
+                     f"{end}") + ("; stopped by on_step" if run.ended == "stopped" and all_locked else ""))
     info = {**run.info, "wall_time_s": time.perf_counter() - start, "n_ode2": model.mbs.systemData.ODE2Size(),
             "dt": sc.dt}
     return ScenarioResult(scenario=sc, status=status, reason=reason, t=t, stage=stage, series=series,

@@ -27,7 +27,7 @@ from scipy.optimize import brentq
 
 from boomdeploy import scenario as S
 from boomdeploy.case import Case, ParameterError, positive, real
-from boomdeploy.result import (Deployment, Failure, Histories, PostLock, RunFailure, Status, check_lock_rate,
+from boomdeploy.result import (Deployment, Failure, Histories, LockUp, PostLock, RunFailure, Status, check_lock_rate,
                                check_periods, fragile_passage)
 
 from . import assembly as A
@@ -177,12 +177,13 @@ def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
 class StepWatch:
     """Post-step function: counts steps shorter than dtau (Exudyn's fallback halving), stops the
     run at a wall-clock deadline, on Ctrl-C (``Sigint``), or when ``go_on(q)`` is False (q: ODE2
-    coordinates)."""
+    coordinates); then calls the user's ``on_step(mbs, t)`` (an Exudyn post-step function) for
+    the steps the run keeps, and stops when it returns False (``user_stop``)."""
 
-    def __init__(self, model, dtau, tau1, deadline, go_on=None):
-        self.sd, self.dtau, self.tau1, self.deadline, self.go_on = \
-            model.mbs.systemData, dtau, tau1, deadline, go_on
-        self.t_last, self.reduced, self.timeout = None, 0, False
+    def __init__(self, model, dtau, tau1, deadline, go_on=None, on_step=None):
+        self.sd, self.dtau, self.tau1, self.deadline, self.go_on, self.on_step = \
+            model.mbs.systemData, dtau, tau1, deadline, go_on, on_step
+        self.t_last, self.reduced, self.timeout, self.user_stop = None, 0, False, False
         self.sigint, self.start = Sigint(), time.perf_counter()
 
     def __call__(self, mbs, t):
@@ -195,7 +196,12 @@ class StepWatch:
         if time.perf_counter() > self.deadline:
             self.timeout = True
             return False
-        return True if self.go_on is None else self.go_on(self.sd.GetODE2Coordinates())
+        if self.go_on is not None and not self.go_on(self.sd.GetODE2Coordinates()):
+            return False      # a crossing (that step is redone) or a blow-up: not a kept step
+        if self.on_step is not None and self.on_step(mbs, t) is False:
+            self.user_stop = True
+            return False
+        return True
 
     def solve(self, model, ss) -> None:
         ti = ss.timeIntegration       # the fixed step is the interval over the step count, <= dtau
@@ -229,24 +235,13 @@ class Stage:
     data: dict
 
 
-@dataclass(frozen=True)
-class LockUp:
-    """Boom ``boom`` reached its lock angle relative to the hub at ``time``, turning at
-    ``theta_dot``, its tip deflection ``w`` (root frame, not over L)."""
-
-    boom: int
-    time: float
-    theta_dot: float
-    w: float
-
-
 @dataclass(frozen=True, eq=False)
 class Run:
     """What a staged run recorded: its stages, the lock-ups in order, why it ended, and counts."""
 
     stages: tuple
     lockups: tuple
-    ended: str            # "end-time", "event" or "no-lockup"
+    ended: str            # "end-time", "event", "no-lockup" or "stopped" (by on_step)
     info: dict
 
 
@@ -374,18 +369,6 @@ def locked_frequency(s: B.Spec) -> float:
     return float(np.sort(omega)[rigid_modes])
 
 
-def _drive_torque_at_rest(b: A.BoomItems) -> float:
-    """The root drive's torque at theta = theta_dot = t = 0 (theta sense)."""
-    d = b.boom.drive
-    if isinstance(d, S.SpringDrive):
-        return d.stiffness * ((b.boom.lock_angle if d.neutral is None else d.neutral) - 0.0)
-    if isinstance(d, S.TorqueDrive):
-        return d.torque
-    if isinstance(d, S.LawDrive):
-        return d.law(0.0, 0.0, 0.0)
-    return 0.0
-
-
 def _rigid_modes(model: A.Model) -> list:
     """Motions of the whole system as one rigid body that the hub allows, at the start state
     (hub at the origin): x and y translations and the rotation about the hub's reference point
@@ -435,7 +418,7 @@ def _set_pendulum_start_acceleration(model: A.Model) -> None:
         for i, node in enumerate(b.nodes):
             u[model.node_indices(node)] = [i * h * t[0], i * h * t[1], t[0], t[1]]
         columns.append(u)
-        F.append(_drive_torque_at_rest(b))
+        F.append(b.boom.drive_torque(0.0, 0.0, 0.0))   # at rest: straight, theta = 0
     for u in _rigid_modes(model):
         columns.append(u)
         F.append(0.0)
@@ -486,13 +469,21 @@ def start_state(model: A.Model):
 
 
 def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: float | None = None,
-               end: S.End | None = None, deadline: float = math.inf, states: list | None = None) -> Run:
+               end: S.End | None = None, deadline: float = math.inf, states: list | None = None,
+               on_step=None) -> Run:
     """Run a scenario from its start state through every stage: deployment until a boom reaches
     its lock angle relative to the hub (located to full precision), its latch, the next stage ...,
     until ``end``.  dt, spectral_radius, end: None takes the scenario's.  states: a list that
     receives (stage, t, q, v) of every step (and of each stage's start and located end; the
     velocities before a latch's jump end a stage, those after it start the next).  RunFailure where
-    it breaks down (``partial``: the Run so far)."""
+    it breaks down (``partial``: the Run so far).
+
+    on_step: the user's own post-step function ``on_step(mbs, t)`` (Exudyn's signature; the run
+    owns Exudyn's post-step hook, so a function set with ``mbs.SetPostStepUserFunction`` is
+    replaced: pass it here instead).  It is called after every step the run keeps, with the
+    system at that step's end: each step of each stage and the located lock-up instant (before
+    the latch's jump), never for the trial steps that locate a lock-up nor for a step that is
+    redone.  Returning False ends the run there (Run.ended "stopped"); None or True goes on."""
     sc = model.scenario
     end = sc.end if end is None else end
     dt = sc.dt if dt is None else dt
@@ -529,7 +520,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
                 states.append((len(stages), sd.GetTime(), qn.copy(), np.array(sd.GetODE2Coordinates_t())))
             return not crossed(qn)
 
-        watch = StepWatch(model, dt, t_stop, deadline, go_on)
+        watch = StepWatch(model, dt, t_stop, deadline, go_on, on_step)
         try:
             watch.solve(model, settings(dt, t, t_stop, spectral_radius, scenario=model.scenario,
                                         from_rest=from_rest))
@@ -547,6 +538,10 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
         if state["blown"]:
             raise _partial(RunFailure(Failure.BLOW_UP, f"motion blew up (|coordinate| > {_BLOW_UP} L) near "
                                       f"t = {watch.t_last:.4g}"), stages, lockups, info, data, t, frozenset(locked))
+        if watch.user_stop:
+            stages.append(Stage(t, watch.t_last, frozenset(locked), data))
+            ended = "stopped"
+            break
         q1, v1 = _state(model, exu.ConfigurationType.Current)
         if not waiting or _gap(model, waiting, q1, v1) < 0:   # reached t_stop
             stages.append(Stage(t, t_stop, frozenset(locked), data))
@@ -576,6 +571,9 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
                 check_lock_rate(theta_dot, _LOCK_RESOLUTION)
             except RunFailure as err:
                 raise _partial(err, stages, lockups, info, None, t, frozenset(locked)) from None
+        if on_step is not None and on_step(model.mbs, t_lock) is False:   # the located state is current
+            ended = "stopped"
+            break
         ss = settings(dt, t_lock, t_lock + 1.0, spectral_radius, scenario=model.scenario)
         info["kinetic_energy_lock"].append(0.5 * float(v @ _mass(model, ss) @ v))
         v_plus, e_lost = latch(model, q, v, ss, now)
