@@ -60,10 +60,9 @@ def per_step(repeats):
 
 def callback(repeats):
     case = Case(k=0.3, zeta=0.05)
-    c = 2 * case.zeta * case.k
 
-    def law(theta, theta_dot):
-        return case.k * (math.pi / 2 - theta) - c * theta_dot
+    def law(theta, theta_dot):   # the Case's damper acts on top of the law (models.build.Spec)
+        return case.k * (math.pi / 2 - theta)
 
     print("3. Python spring_law against the built-in C++ spring, k = 0.3, zeta = 0.05, dtau = 1e-3")
     print("   n_el  built-in [s]  spring_law [s]  ratio  |tau_D difference|")

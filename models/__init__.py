@@ -8,10 +8,11 @@ tuned Exudyn solver settings (fixed steps, generalized-alpha, Newton tolerances 
 residual's round-off) for one's own Exudyn scripts.  See docs/models.md.
 """
 from .accuracy import Accuracy, Discretisation, deploy
-from .build import Latch, Model, Spec, Units, axial_factor_for, build_model, memo_scenario, scenario_of, spec, units
+from .build import (Latch, Model, Spec, Units, axial_factor_for, build_model, memo_scenario, scenario_of, si_scenario,
+                    spec, units)
 from .outputs import ScenarioResult, simulate_scenario
 from .run import Run, run_stages, settings, simulate
 
 __all__ = ["deploy", "Accuracy", "Discretisation", "simulate", "spec", "build_model", "Spec", "Latch", "Model",
-           "Units", "units", "axial_factor_for", "memo_scenario", "scenario_of", "run_stages", "Run",
+           "Units", "units", "axial_factor_for", "memo_scenario", "si_scenario", "scenario_of", "run_stages", "Run",
            "simulate_scenario", "ScenarioResult", "settings"]

@@ -19,7 +19,7 @@ from typing import Callable
 import numpy as np
 
 from boomdeploy import scenario as S
-from boomdeploy.case import Case, ParameterError
+from boomdeploy.case import Case, ParameterError, SIBoom, positive
 
 from .assembly import Model, assemble
 
@@ -135,6 +135,22 @@ def check(s: Spec) -> None:
 def memo_scenario(case: Case, *, tau_max: float = 10.0, **options) -> S.Scenario:
     """The memo's case as a Scenario (options: Spec fields, as ``spec``)."""
     return scenario_of(spec(case, **options), tau_max=tau_max)
+
+
+def si_scenario(boom: SIBoom, *, tau_max: float = 10.0, dtau: float | None = None, **options) -> S.Scenario:
+    """The memo's case of an SI boom as a Scenario in SI units (m, kg, s, N m): the same
+    configuration as ``memo_scenario(boom.case(), ...)`` with the boom's own L, EI, masses, kbar
+    and c, the end at tau_max / omega_p, the step dtau / omega_p (None: the scenario's default),
+    and the boom's Scales (1/omega_p, L, EI/L), so its nondimensional outputs are the memo's and
+    ``boom.si`` turns the memo's answers into its SI ones.  options: Spec fields."""
+    if not isinstance(boom, SIBoom):
+        raise ParameterError(f"boom must be a boomdeploy.SIBoom, got {boom!r}")
+    s = spec(boom.case(), **options)
+    s = replace(s, units=Units(L=boom.L, EI=boom.EI, kbar=boom.kbar, m_boom=boom.m_boom, m_tip=boom.m_tip,
+                               m_hub=boom.m_hub_half, c=boom.c))
+    sc = scenario_of(s, tau_max=boom.seconds(positive("tau_max", tau_max)))
+    solver = S.Solver(dt=None if dtau is None else boom.seconds(positive("dtau", dtau)))
+    return replace(sc, scales=boom.scales, solver=solver)
 
 
 def scenario_of(s: Spec, tau_max: float = 10.0) -> S.Scenario:

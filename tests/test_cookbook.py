@@ -94,3 +94,14 @@ def test_simulate_errors_are_one_line(capsys, tmp_path):
     assert err.count("\n") == 1 and "boom[1].tip_mass" in err
     assert main(["simulate", str(tmp_path / "none.toml")]) == 2
     assert "cannot read" in capsys.readouterr().err
+
+
+def test_torque_into_a_stop_rests_in_it(capsys):
+    code, d = simulate_json(capsys, "torque_into_stop.toml")
+    stop = S.read(EXAMPLES / "torque_into_stop.toml").booms[0].drive[1]
+    assert code == 0 and d["status"] == "locked"
+    (x,) = d["lockups"]                       # NoLatch at the stop's angle: the arrival, recorded
+    assert x["t"] == pytest.approx(2.0, abs=5e-3)            # the rigid boom's time: the boom is stiff
+    th = d["outputs"]["theta[0]"]
+    assert th["final"] == pytest.approx(stop.angle + 1.0 / stop.stiffness + stop.width / 2, abs=1e-6)
+    assert stop.angle < th["max"] < stop.angle + 0.08 and th["t_max"] == pytest.approx(2.13, abs=0.05)

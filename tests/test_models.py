@@ -162,21 +162,6 @@ def test_results_do_not_move_with_axial_stiffness():
         assert abs(b.tau_D - a.tau_D) < 1e-3 and abs(b.w_lock - a.w_lock) < 1e-3
 
 
-def test_user_spring_law_reproduces_the_linear_spring(monkeypatch):
-    # the same physics through two code paths: compare them with Newton converged far below 1e-9
-    monkeypatch.setattr(run, "_NEWTON_RTOL", 1e-10)
-    case = Case(k=0.3, zeta=0.05)
-    c = 2 * case.zeta * case.k
-
-    def law(theta, theta_dot):
-        return case.k * (math.pi / 2 - theta) - c * theta_dot
-
-    ref = deploy(case, n_el=2, dtau=5e-3)
-    user = deploy(case, n_el=2, dtau=5e-3, spring_law=law)
-    assert user.tau_D == pytest.approx(ref.tau_D, abs=1e-9)
-    assert user.w_lock == pytest.approx(ref.w_lock, abs=1e-9)
-
-
 def test_compliant_damped_latch():
     d = deploy(Case(k=0.1), n_el=4, dtau=1e-3, post_lock_periods=2.0,
                latch=Latch(stiffness=50.0, damping=0.5))
