@@ -104,13 +104,12 @@ def spring_energy(b: A.BoomItems, theta, locked) -> np.ndarray:
 
 def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
     """(t, stage, series) from the run's states; ``locked_at``: boom -> stage from which it is locked."""
-    ss = R.settings(1.0, 0.0, 1.0, 0.8)
-    M = np.asarray(model.mbs.ComputeLinearizedSystem(ss)[0])
+    M = R.mass_matrix(model)
     t = np.array([s[1] for s in states])
     stage = np.array([s[0] for s in states])
     Q, V = np.array([s[2] for s in states]), np.array([s[3] for s in states])
     N = len(t)
-    MV = V @ M
+    MV = (M @ V.T).T   # M symmetric: rows of V M
     if model.hub_node is None:
         hub, hub_t = np.zeros((N, 3)), np.zeros((N, 3))
     else:

@@ -24,6 +24,8 @@ import exudyn as exu
 import numpy as np
 from scipy.linalg import eigh
 from scipy.optimize import brentq
+from scipy.sparse import csc_matrix
+from scipy.sparse.linalg import splu
 
 from boomdeploy import scenario as S
 from boomdeploy.case import Case, ParameterError, positive, real
@@ -336,13 +338,14 @@ def latch(model: A.Model, q, v, settings_, booms=None):
         model.set_locked(b, True)
     if not any(isinstance(b.boom.latch, S.RigidLatch) for b in booms):
         return v, 0.0
-    M, _, _, Ct = model.mbs.ComputeLinearizedSystem(settings_, returnConstraintJacobian=True)[:4]
+    Ct = model.mbs.ComputeLinearizedSystem(settings_, returnConstraintJacobian=True)[3]
     G = np.asarray(Ct).T
     G = G[np.abs(G).sum(axis=1) > 0]          # JointGeneric keeps rows for its free axes
-    MiGt = np.linalg.solve(M, G.T)
+    M = mass_matrix(model)
+    MiGt = splu(M).solve(np.ascontiguousarray(G.T))
     v_plus = v - MiGt @ np.linalg.solve(G @ MiGt, G @ v)
     dv = v - v_plus
-    return v_plus, 0.5 * float(dv @ M @ dv)
+    return v_plus, 0.5 * float(dv @ (M @ dv))
 
 
 def locked_frequency(s: B.Spec) -> float:
@@ -407,8 +410,7 @@ def _set_pendulum_start_acceleration(model: A.Model) -> None:
     if not booms:
         return
     sd = model.mbs.systemData
-    ss = settings(1.0, 0.0, 1.0, 0.8)
-    M = np.asarray(model.mbs.ComputeLinearizedSystem(ss)[0])
+    M = mass_matrix(model)
     columns, F = [], []
     for b in booms:
         u = np.zeros(sd.ODE2Size())
@@ -423,7 +425,7 @@ def _set_pendulum_start_acceleration(model: A.Model) -> None:
         columns.append(u)
         F.append(0.0)
     U = np.array(columns).T
-    a0 = U @ np.linalg.solve(U.T @ M @ U, np.array(F))
+    a0 = U @ np.linalg.solve(U.T @ (M @ U), np.array(F))
     for c in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
         sd.SetODE2Coordinates_tt(a0.tolist(), configuration=c)
 
@@ -575,7 +577,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
             ended = "stopped"
             break
         ss = settings(dt, t_lock, t_lock + 1.0, spectral_radius, scenario=model.scenario)
-        info["kinetic_energy_lock"].append(0.5 * float(v @ _mass(model, ss) @ v))
+        info["kinetic_energy_lock"].append(0.5 * float(v @ (mass_matrix(model) @ v)))
         v_plus, e_lost = latch(model, q, v, ss, now)
         info["latch_energy_lost"] += e_lost
         locked |= {b.index for b in now}
@@ -611,8 +613,12 @@ def _partial(err: RunFailure, stages, lockups, info, data, t, locked) -> RunFail
     return err
 
 
-def _mass(model, ss):
-    return model.mbs.ComputeLinearizedSystem(ss)[0]
+def mass_matrix(model: A.Model) -> csc_matrix:
+    """The system's mass matrix, sparse: constant for these elements (cables, point masses, rigid
+    hub), a few nonzeros per row.  Sparse products and LU instead of dense ones: a dense 275 x 275
+    solve took 1-2 ms on one thread but 0.2-0.5 s under multithreaded BLAS on a loaded 2-core machine
+    (measured; bench/bench_scenarios.py), and V M over all samples is 30x fewer operations."""
+    return csc_matrix(np.asarray(model.mbs.ComputeLinearizedSystem(settings(1.0, 0.0, 1.0, 0.8))[0]))
 
 
 # --- the memo's case on top of the staged run ---------------------------------------------------
