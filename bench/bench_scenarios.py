@@ -9,6 +9,8 @@
    REV, side by side: each tree is exported (git archive) into a temporary folder, laid out as
    the installed package, and timed in its own subprocess, alternating, so both see the same
    machine load.  Target: the scenario path no more than 10 % slower.
+3. Table 1's scenario with every output, this tree against REV the same way (the machine is
+   shared: the ratio is the figure to read, not the seconds).
 """
 import argparse
 import math
@@ -30,6 +32,10 @@ MEMO = ("import time, warnings; warnings.simplefilter('ignore');"
         "t0 = time.perf_counter();"
         "d = deploy(Case(k=1.0, m_R=2.0, zeta=0.02), n_el=16, dtau=1e-3, estimate=False, full=True);"
         "print(time.perf_counter() - t0, repr(d.tau_D))")
+FOUR = ("import sys, time, warnings; warnings.simplefilter('ignore'); sys.path.insert(0, %r);"
+        "from bench_scenarios import four_booms; from boomdeploy.models.outputs import simulate_scenario;"
+        "t0 = time.perf_counter(); r = simulate_scenario(four_booms());"
+        "print(time.perf_counter() - t0, repr(r.lockups[-1].time))") % str(Path(__file__).resolve().parent)
 
 
 def four_booms():
@@ -75,7 +81,7 @@ def export(rev: str, into: Path) -> Path:
     return site
 
 
-def table2(rev, repeats):
+def side_by_side(rev, repeats, code, title):
     with tempfile.TemporaryDirectory() as tmp:
         trees = {"this tree (HEAD)": export("HEAD", Path(tmp) / "a"), f"{rev}": export(rev, Path(tmp) / "b")}
         times = {name: [] for name in trees}
@@ -83,15 +89,14 @@ def table2(rev, repeats):
         for _ in range(repeats):
             for name, site in trees.items():
                 env = {**os.environ, "PYTHONPATH": str(site), "PYTHONDONTWRITEBYTECODE": "1"}
-                out = subprocess.run([sys.executable, "-c", MEMO], env=env, capture_output=True, text=True,
+                out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                                      check=True, cwd=tmp).stdout.split()
                 times[name].append(float(out[0]))
                 answers[name] = out[1]
-    print(f"2. the memo's full model (k = 1, m_R = 2, zeta = 0.02, n_el 16, dtau 1e-3, to lock-up), "
-          f"medians of {repeats}, alternating")
+    print(f"{title}, medians of {repeats}, alternating")
     med = {name: statistics.median(t) for name, t in times.items()}
     for name in trees:
-        print(f"   {name:<22} {med[name]:.3f} s   tau_D = {answers[name]}")
+        print(f"   {name:<22} {med[name]:.3f} s   last lock-up = {answers[name]}")
     a, b = med.values()
     print(f"   ratio this / {rev}: {a / b:.3f}")
 
@@ -103,7 +108,9 @@ def main():
     args = p.parse_args()
     warnings.simplefilter("ignore", DeprecationWarning)
     table1(args.repeats)
-    table2(args.against, args.repeats)
+    side_by_side(args.against, args.repeats, MEMO,
+                 "2. the memo's full model (k = 1, m_R = 2, zeta = 0.02, n_el 16, dtau 1e-3, to lock-up)")
+    side_by_side(args.against, args.repeats, FOUR, "3. table 1's scenario with every output")
 
 
 if __name__ == "__main__":

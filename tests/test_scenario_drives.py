@@ -157,10 +157,11 @@ def test_a_law_of_the_tip_rate_does_its_work_and_calms_the_boom():
 
 
 def test_state_names_in_expressions():
-    assert S.LawDrive("theta + M_root") and not S.Expression("theta", S.LAW_VARIABLES, "x").uses("w")
+    assert S.Expression("theta + M_root", S.LAW_VARIABLES, "x").uses("M_root")
+    assert not S.Expression("theta", S.LAW_VARIABLES, "x").uses("w")
     b = law_boom("1 - theta")
     S.Scenario(hub=S.FixedHub(), booms=(b,), end=S.End(1.0))
-    assert not b.drive.uses_state
+    assert not b.drive.uses_state                       # the assembly computes no BoomState for it
     b = law_boom(lambda th, thd, t: 1.0)
     S.Scenario(hub=S.FixedHub(), booms=(b,), end=S.End(1.0))
     assert b.drive.law.variables == ("theta", "theta_dot", "t") and not b.drive.uses_state
