@@ -180,11 +180,14 @@ class StepWatch:
     """Post-step function: counts steps shorter than dtau (Exudyn's fallback halving), stops the
     run at a wall-clock deadline, on Ctrl-C (``Sigint``), or when ``go_on(q)`` is False (q: ODE2
     coordinates); then calls the user's ``on_step(mbs, t)`` (an Exudyn post-step function) for
-    the steps the run keeps, and stops when it returns False (``user_stop``)."""
+    the steps the run keeps, and stops when it returns False (``user_stop``).  Exudyn calls the
+    post-step function once at the start of a solve too; ``restart``: that call is a stage's
+    restart after a latch, which the user's function does not see again."""
 
-    def __init__(self, model, dtau, tau1, deadline, go_on=None, on_step=None):
+    def __init__(self, model, dtau, tau1, deadline, go_on=None, on_step=None, restart=False):
         self.sd, self.dtau, self.tau1, self.deadline, self.go_on, self.on_step = \
             model.mbs.systemData, dtau, tau1, deadline, go_on, on_step
+        self.restart = restart
         self.t_last, self.reduced, self.timeout, self.user_stop = None, 0, False, False
         self.sigint, self.start = Sigint(), time.perf_counter()
 
@@ -192,7 +195,7 @@ class StepWatch:
         if self.t_last is not None and t - self.t_last < (1 - 1e-9) * self.dtau \
                 and t < self.tau1 - 1e-9 * self.dtau:
             self.reduced += 1
-        self.t_last = t
+        start, self.t_last = self.t_last is None, t
         if self.sigint.count:
             return False
         if time.perf_counter() > self.deadline:
@@ -200,7 +203,7 @@ class StepWatch:
             return False
         if self.go_on is not None and not self.go_on(self.sd.GetODE2Coordinates()):
             return False      # a crossing (that step is redone) or a blow-up: not a kept step
-        if self.on_step is not None and self.on_step(mbs, t) is False:
+        if self.on_step is not None and not (start and self.restart) and self.on_step(mbs, t) is False:
             self.user_stop = True
             return False
         return True
@@ -482,10 +485,11 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
 
     on_step: the user's own post-step function ``on_step(mbs, t)`` (Exudyn's signature; the run
     owns Exudyn's post-step hook, so a function set with ``mbs.SetPostStepUserFunction`` is
-    replaced: pass it here instead).  It is called after every step the run keeps, with the
-    system at that step's end: each step of each stage and the located lock-up instant (before
-    the latch's jump), never for the trial steps that locate a lock-up nor for a step that is
-    redone.  Returning False ends the run there (Run.ended "stopped"); None or True goes on."""
+    replaced: pass it here instead).  It is called once per instant the run keeps, with the
+    system in that state: at t = 0 (as Exudyn does), after every step of every stage, and at each
+    located lock-up (before the latch's jump); never for the trial steps that locate a lock-up,
+    a step that is redone, nor the restart after a latch.  Returning False ends the run there
+    (Run.ended "stopped"); None or True goes on."""
     sc = model.scenario
     end = sc.end if end is None else end
     dt = sc.dt if dt is None else dt
@@ -522,7 +526,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
                 states.append((len(stages), sd.GetTime(), qn.copy(), np.array(sd.GetODE2Coordinates_t())))
             return not crossed(qn)
 
-        watch = StepWatch(model, dt, t_stop, deadline, go_on, on_step)
+        watch = StepWatch(model, dt, t_stop, deadline, go_on, on_step, restart=bool(stages))
         try:
             watch.solve(model, settings(dt, t, t_stop, spectral_radius, scenario=model.scenario,
                                         from_rest=from_rest))
@@ -656,13 +660,14 @@ def _post_lock(model: A.Model, stage: Stage, window: float, omega_1: float, redu
 
 def simulate(model: A.Model, case: Case, *, dtau: float, tau_max: float,
              post_lock_periods: float | None = None, spectral_radius: float = 0.8,
-             wall_limit: float = WALL_LIMIT) -> Deployment:
+             wall_limit: float = WALL_LIMIT, on_step=None) -> Deployment:
     """Deploy a built model of the memo's case from rest, locate lock-up, latch, and optionally
     vibrate after it (the staged run, ``run_stages``, with the memo's outputs of boom A).
 
     Fixed steps dtau; only a step whose Newton diverges is halved (at most _MAX_HALVINGS times,
     counted in info["reduced_steps"]); a breakdown gives Status.FAILED with its Failure and
     Exudyn's reason; wall_limit [s] bounds deployment plus post-lock-up run (checked once per step).
+    on_step: the user's own post-step function, as in ``run_stages`` (False ends the run there).
     """
     start = time.perf_counter()
     s = model.spec
@@ -671,7 +676,7 @@ def simulate(model: A.Model, case: Case, *, dtau: float, tau_max: float,
             f"compliant k={s.latch.stiffness} c={s.latch.damping}", "n_ode2": model.mbs.systemData.ODE2Size()}
     try:
         fields = _deploy(model, info, dtau=dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
-                         spectral_radius=spectral_radius, deadline=start + wall_limit)
+                         spectral_radius=spectral_radius, deadline=start + wall_limit, on_step=on_step)
     except RunFailure as err:
         fields = {"status": Status.FAILED, "reason": err.reason, "failure": err.failure,
                   "histories": err.histories}
@@ -679,7 +684,8 @@ def simulate(model: A.Model, case: Case, *, dtau: float, tau_max: float,
     return Deployment(case=case, model="exudyn", info=info, **fields)
 
 
-def _deploy(model: A.Model, info: dict, *, dtau, tau_max, post_lock_periods, spectral_radius, deadline) -> dict:
+def _deploy(model: A.Model, info: dict, *, dtau, tau_max, post_lock_periods, spectral_radius, deadline,
+            on_step=None) -> dict:
     """The Deployment's fields of the memo's run, or RunFailure."""
     window = omega_1 = None
     if post_lock_periods is not None:
@@ -687,7 +693,7 @@ def _deploy(model: A.Model, info: dict, *, dtau, tau_max, post_lock_periods, spe
         window = post_lock_periods * 2 * math.pi / omega_1
     end = S.End(time=tau_max, event="all-locked", after=0.0 if window is None else window)
     try:
-        r = run_stages(model, dt=dtau, spectral_radius=spectral_radius, end=end, deadline=deadline)
+        r = run_stages(model, dt=dtau, spectral_radius=spectral_radius, end=end, deadline=deadline, on_step=on_step)
     except RunFailure as err:
         run = err.partial
         info["reduced_steps"] = run.info["reduced_steps"]
@@ -704,8 +710,9 @@ def _deploy(model: A.Model, info: dict, *, dtau, tau_max, post_lock_periods, spe
     info["reduced_steps"] = r.info["reduced_steps"]
     hist = _histories(model, r.stages[0])
     if not r.lockups:
-        return {"status": Status.NO_LOCKUP, "reason": f"theta stayed below pi/2 up to tau_max = {tau_max}",
-                "histories": hist}
+        until = f"tau = {hist.tau[-1]:.6g}, where on_step stopped the run" if r.ended == "stopped" else \
+            f"tau_max = {tau_max}"
+        return {"status": Status.NO_LOCKUP, "reason": f"theta stayed below pi/2 up to {until}", "histories": hist}
     info.update({k: r.info[k] for k in ("lockup_residual", "lockup_last_step", "latch_energy_lost")})
     info["kinetic_energy_lock"] = r.info["kinetic_energy_lock"][0]
     lock = _lock_fields(model, r)

@@ -220,16 +220,31 @@ def test_on_step_is_called_for_every_kept_step_and_can_stop_the_run():
     r = simulate_scenario(sc, on_step=mine)
     assert [(x.boom, x.time) for x in r.lockups] == [(x.boom, x.time) for x in plain.lockups]   # the run's own hook works
     np.testing.assert_array_equal(r.series["w[0]"], plain.series["w[0]"])
-    starts = np.flatnonzero(np.diff(r.stage, prepend=-1))                # each stage's first row is its start state
-    kept = np.delete(np.arange(len(r.t)), starts)
-    assert len(calls) == len(kept)                                      # every step, the located lock-ups too
-    np.testing.assert_allclose([t for t, _ in calls], r.t[kept], rtol=0, atol=1e-12)
+    times = np.array([t for t, _ in calls])        # once per kept instant: t = 0, each step, each lock-up
+    assert times[0] == 0.0 and np.all(np.diff(times) > 0)
+    np.testing.assert_allclose(times, np.unique(r.t), rtol=0, atol=1e-12)   # the histories' instants
     for x in r.lockups:
-        assert any(abs(t - x.time) < 1e-14 for t, _ in calls)
+        k = int(np.argmin(np.abs(times - x.time)))
+        assert times[k] == x.time                                       # the located instant, with its state:
+        q = calls[k][1]
+        root = r.series[f"theta[{x.boom}]"][np.flatnonzero(r.t == x.time)[0]]
+        assert root == pytest.approx(math.pi / 2, abs=1e-12) and np.all(np.isfinite(q))
 
     stopped = simulate_scenario(sc, on_step=lambda mbs, t: t < 0.5 - 1e-9)
     assert stopped.t[-1] == pytest.approx(0.5) and not stopped.lockups
     assert stopped.status.value == "no-lockup" and "stopped by on_step" in stopped.reason
+
+
+def test_the_memo_models_simulate_takes_on_step_too():
+    from boomdeploy.models import build_model, simulate, spec
+
+    case = Case(k=1.0, zeta=0.02)
+    ts = []
+    d = simulate(build_model(spec(case, n_el=2)), case, dtau=1e-2, tau_max=5.0, on_step=lambda mbs, t: ts.append(t))
+    assert d.locked
+    np.testing.assert_allclose(ts, d.histories.tau, rtol=0, atol=1e-14)   # t = 0, every step, lock-up
+    d = simulate(build_model(spec(case, n_el=2)), case, dtau=1e-2, tau_max=5.0, on_step=lambda mbs, t: t < 0.3)
+    assert d.status.value == "no-lockup" and "on_step stopped" in d.reason
 
 
 # --- SI through SIBoom --------------------------------------------------------------------------
