@@ -13,7 +13,6 @@
    shared: the ratio is the figure to read, not the seconds).
 """
 import argparse
-import math
 import os
 import statistics
 import subprocess
@@ -41,12 +40,7 @@ FOUR = ("import sys, time, warnings; warnings.simplefilter('ignore'); sys.path.i
 def four_booms():
     from boomdeploy import scenario as S
 
-    booms = tuple(S.Boom(length=1.0, EI=1.0, mass_per_length=3.0 * (1 + 0.2 * i), tip_mass=1.0 - 0.2 * i, EA=1e5,
-                         n_el=16, root=(0.1 * math.cos(a), 0.1 * math.sin(a)), direction=(math.cos(a), math.sin(a)),
-                         drive=S.SpringDrive(1.0 + 0.5 * i, 0.05), latch=S.RigidLatch())
-                  for i, a in enumerate((0.0, math.pi / 2, math.pi, 3 * math.pi / 2)))
-    return S.Scenario(hub=S.FreeHub(mass=4.0, inertia=0.2), booms=booms, end=S.End(10.0),
-                      solver=S.Solver(dt=1e-3), name="four-boom")
+    return S.read(Path(__file__).resolve().parents[1] / "examples" / "four_booms.toml")
 
 
 def table1(repeats):

@@ -317,10 +317,14 @@ def locate(model: A.Model, q, v, tau0, dtau, spectral_radius, booms=None):
         hi *= 2
     else:
         raise RunFailure(Failure.LOCKUP_LOST, "lock-up crossing lost when the last step was redone")
-    lo = 1e-9 * dtau   # f(0) would be a zero-length step: the gap at tau0 < 0 is known
+    gap0 = _gap(model, booms, q, v)   # the gap at h = 0 is the start state's: no solve.  A solve of
+    if gap0 >= 0:                     # a step of 1e-9 dtau is ill-conditioned (1/h^2 in the iteration
+        return 0.0, q, v              # matrix) and failed Newton on four booms on a free hub, dt 5e-4
+
+    def gap(h):
+        return gap0 if h == 0.0 else _step(model, booms, q, v, tau0, h, spectral_radius)[0]
     try:
-        h_star = brentq(lambda h: _step(model, booms, q, v, tau0, h, spectral_radius)[0], lo, hi, xtol=1e-13,
-                        rtol=4 * np.finfo(float).eps, maxiter=60)
+        h_star = brentq(gap, 0.0, hi, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=60)
     except RuntimeError:
         raise RunFailure(Failure.LOCKUP_LOST, "Brent iteration on the lock-up step did not converge") from None
     _, q1, v1 = _step(model, booms, q, v, tau0, h_star, spectral_radius)

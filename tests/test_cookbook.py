@@ -1,6 +1,7 @@
 """The scenario cookbook (examples/*.toml) through the CLI (`boomdeploy simulate`) and the API:
 each file runs, and the physics each one shows holds."""
 import json
+from dataclasses import replace
 import math
 from pathlib import Path
 
@@ -105,3 +106,22 @@ def test_torque_into_a_stop_rests_in_it(capsys):
     th = d["outputs"]["theta[0]"]
     assert th["final"] == pytest.approx(stop.angle + 1.0 / stop.stiffness + stop.width / 2, abs=1e-6)
     assert stop.angle < th["max"] < stop.angle + 0.08 and th["t_max"] == pytest.approx(2.13, abs=0.05)
+
+
+def test_four_booms_on_a_free_hub_lock_up_at_every_step():
+    """examples/four_booms.toml on coarse meshes (n_el 4, to t = 0.5): the booms lock one by one at every step size: the lock-up
+    location's Brent once solved a step of 1e-9 dt, whose iteration matrix (1/h^2) made Newton fail
+    ("reduction of step size reached minimum step size") at 7 of 8 of these steps and n_el 8;
+    the gap at h = 0 is now the start state's.  The lock-up times converge with dt (measured
+    0.3028316, 0.3073237, 0.3105200, 0.3237620 at dt 5e-4 against 0.3027898, 0.3075191,
+    0.3103834, 0.3238148 at 2.5e-4)."""
+    base = S.read(EXAMPLES / "four_booms.toml")
+    times = {}
+    for dt in (2e-3, 1e-3, 5e-4, 2.5e-4):
+        sc = replace(base, booms=tuple(replace(b, n_el=4) for b in base.booms),
+                                 end=S.End(0.5), solver=S.Solver(dt=dt))
+        r = simulate_scenario(sc)
+        assert r.status.value == "locked" and len(r.lockups) == 4, (dt, r.reason)
+        times[dt] = {x.boom: x.time for x in r.lockups}
+    for b in range(4):
+        assert times[5e-4][b] == pytest.approx(times[2.5e-4][b], abs=3e-4)

@@ -416,3 +416,4 @@ def test_verlet_refuses_an_unstable_step():
 
     with pytest.raises(ParameterError, match=r"solver\.dt = 0\.001 is above velocity Verlet's stable step"):
         simulate_scenario(verlet_free_hub(0.8, 1e-3))
+
