@@ -62,7 +62,7 @@ from numba import njit
 from ..case import Case, ParameterError
 
 RITZ = -1          # system id of this level in reduced/integrate.py (the generated ones are >= 0)
-_HEAD = 8          # p[0:8] = k, zeta, m_T, m_R, N, n_g, fixed hub, theta locked
+_HEAD = 9          # p[0:9] = k, zeta, m_T, m_R, N, n_g, fixed hub, theta locked, sum of the masses mu
 
 
 def n_quad(n_modes: int) -> int:
@@ -129,86 +129,108 @@ def one_mode_basis(psi, dpsi, n_g: int) -> Basis:
 
 
 def pack(case: Case, b: Basis, locked: bool = False) -> np.ndarray:
-    """The float array p the compiled right-hand side reads (layout: ``_unpack``)."""
+    """The float array p the compiled right-hand side reads (layout: ``_unpack``), with the
+    constant mass kernel of the nodes and the tip (``assemble``): T = B^T diag(mu) B and
+    tau = B^T mu, B = (C; w) the nodes' and the tip's integration rows, mu = (w, m_T) / H1."""
+    H1 = 1.0 / 3.0 + case.m_T
+    B = np.vstack([b.C, b.weights])
+    mu = np.append(b.weights, case.m_T) / H1
+    T = (B.T * mu) @ B
     head = [case.k, case.zeta, case.m_T, 0.0 if case.fixed_hub else case.m_R, b.n_modes, len(b.s),
-            1.0 if case.fixed_hub else 0.0, 1.0 if locked else 0.0]
-    return np.concatenate([head, b.weights, b.psi.ravel(), b.C.ravel(), b.K.ravel()])
+            1.0 if case.fixed_hub else 0.0, 1.0 if locked else 0.0, mu.sum()]
+    return np.concatenate([head, b.psi.ravel(), b.psi.T.ravel(), 0.5 * (T + T.T).ravel(), mu @ B,
+                           b.K.ravel()])
 
 
 @njit(cache=True)
 def _unpack(p):
     N, n_g = int(p[4]), int(p[5])
     o = _HEAD
-    w = p[o:o + n_g]
-    o += n_g
     psi = p[o:o + n_g * N].reshape((n_g, N))
     o += n_g * N
-    C = p[o:o + n_g * n_g].reshape((n_g, n_g))
+    psiT = p[o:o + n_g * N].reshape((N, n_g))
+    o += n_g * N
+    T = p[o:o + n_g * n_g].reshape((n_g, n_g))
     o += n_g * n_g
+    tau = p[o:o + n_g]
+    o += n_g
     K = p[o:o + N * N].reshape((N, N))
-    return N, n_g, w, psi, C, K
+    return N, n_g, psi, psiT, T, tau, K
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})    # sums may be reordered (vectorised)
 def assemble(y, p, M, b):
     """Mass matrix M (nd x nd) and right-hand side b of M x'' = b, nd = N + 2, unconstrained.
 
-    Velocity of node j: r_j' = J_j x', J_j = d r_j / d x: column theta = sum_l C_jl n_l, column
-    q_i = sum_l C_jl psi_i(s_l) n_l, column v = (0, 1), n = (cos phi, -sin phi).  Acceleration
-    at x'' = 0: a_j = -sum_l C_jl phi_l'^2 (sin phi_l, cos phi_l).  Lagrange's equations of the
-    point masses: M = sum_j m_j J_j^T J_j / H1, b = -sum_j m_j J_j^T a_j / H1 - dV/dx + Q.
+    The point masses mu_j (nodes, then the tip) move with r_j' = (0, v') + sum_l B_jl n_l phi_l',
+    n = (cos phi, -sin phi), phi_l' = sum_c Psi_lc x_c' (c: theta, the modes; Psi = (1, psi)).
+    Their kinetic energy 2 T = sum_j mu_j |r_j'|^2 + m_R v'^2 / H1 is therefore, with the constant
+    kernel T_lm = sum_j mu_j B_jl B_jm and tau_l = sum_j mu_j B_jl (``pack``),
+
+        M_ab = sum_lm Psi_la Psi_mb T_lm cos(phi_l - phi_m),   M_va = -sum_l tau_l sin(phi_l) Psi_la,
+        M_vv = (sum mu + m_R / H1),
+
+    and the velocity-product terms of its Lagrange equations (minus J^T mu a at x'' = 0, a_j =
+    sum_l B_jl (-sin phi_l, -cos phi_l) phi_l'^2) are
+
+        b_a = -sum_lm Psi_la T_lm phi_m'^2 sin(phi_l - phi_m),   b_v = sum_m tau_m cos(phi_m) phi_m'^2,
+
+    the same equations as summing the point masses one by one, in O(n_g^2 N) instead of
+    O(n_g^2 N) twice over and the nodes' Jacobians.  Then b gets -dV/dx + Q.
     """
-    k, zeta, m_T, m_R = p[0], p[1], p[2], p[3]
-    N, n_g, w, psi, C, K = _unpack(p)
+    k, zeta, m_R = p[0], p[1], p[3]
+    N, n_g, psi, psiT, T, tau, K = _unpack(p)
     nd = N + 2
-    nc = N + 1                         # columns c: 0 theta, i + 1 mode i (coordinate 2 + i)
-    H1 = 1.0 / 3.0 + m_T
+    H1 = 1.0 / 3.0 + p[2]
     th, dth = y[0], y[nd]
-    G = np.empty((2 * nc + 2, n_g))    # rows 2c, 2c + 1: g_c(s_l) n_l; last two: -phi_l'^2 t_l
+    work = np.empty(4 * n_g + N + 1)   # one allocation: cos, sin, phi'^2 at the nodes; rows of P, Q
+    cs, sn, e, P = work[:n_g], work[n_g:2 * n_g], work[2 * n_g:3 * n_g], work[3 * n_g:4 * n_g]
+    Q = work[4 * n_g:]
     for l in range(n_g):
         ph, dph = th, dth
         for i in range(N):
             ph += psi[l, i] * y[2 + i]
             dph += psi[l, i] * y[nd + 2 + i]
-        c, s_ = math.cos(ph), math.sin(ph)
-        G[0, l], G[1, l] = c, -s_
-        for i in range(N):
-            G[2 * i + 2, l], G[2 * i + 3, l] = psi[l, i] * c, -psi[l, i] * s_
-        G[2 * nc, l], G[2 * nc + 1, l] = -dph * dph * s_, -dph * dph * c
+        cs[l], sn[l] = math.cos(ph), math.sin(ph)
+        e[l] = dph * dph
     for r in range(nd):
         b[r] = 0.0
         for c2 in range(nd):
             M[r, c2] = 0.0
-    dof = np.empty(nc, dtype=np.int64)
-    dof[0] = 0
-    for i in range(N):
-        dof[i + 1] = 2 + i
-    J = np.empty(2 * nc + 2)           # J_j's columns (x, y interleaved), then a_j
-    for j in range(n_g + 1):           # the nodes (C_j), then the tip (weights w, mass m_T)
-        row = C[j] if j < n_g else w
-        mj = (w[j] if j < n_g else m_T) / H1
-        for r in range(2 * nc + 2):
+    for l in range(n_g):
+        cl, sl = cs[l], sn[l]
+        q0 = 0.0
+        r = 0.0
+        for m in range(n_g):
+            t = T[l, m]
+            pm = t * (cl * cs[m] + sl * sn[m])
+            P[m] = pm
+            q0 += pm
+            r += t * e[m] * (sl * cs[m] - cl * sn[m])
+        Q[0] = q0
+        for i in range(N):
             acc = 0.0
-            for l in range(n_g):
-                acc += row[l] * G[r, l]
-            J[r] = acc
-        ax, ay = J[2 * nc], J[2 * nc + 1]
-        for c1 in range(nc):
-            r1 = dof[c1]
-            J0, J1 = J[2 * c1], J[2 * c1 + 1]
-            for c2 in range(c1, nc):
-                M[r1, dof[c2]] += mj * (J0 * J[2 * c2] + J1 * J[2 * c2 + 1])
-            if r1 == 0:                # v column: J_v = (0, 1)
-                M[0, 1] += mj * J1
-            else:
-                M[1, r1] += mj * J1
-            b[r1] -= mj * (J0 * ax + J1 * ay)
-        M[1, 1] += mj
-        b[1] -= mj * ay
-    M[1, 1] += m_R / H1
-    for r in range(nd):                # symmetric fill
-        for c2 in range(r):
-            M[r, c2] = M[c2, r]
+            row = psiT[i]
+            for m in range(n_g):
+                acc += P[m] * row[m]
+            Q[i + 1] = acc
+        # M_ab += Psi_la Q_b (a <= b), b_a -= Psi_la r; coordinates: column 0 theta, i + 1 -> 2 + i
+        for c2 in range(N + 1):
+            M[0, 0 if c2 == 0 else c2 + 1] += Q[c2]
+        b[0] -= r
+        ts = tau[l] * sl
+        M[0, 1] -= ts
+        b[1] += tau[l] * cl * e[l]
+        for i in range(N):
+            g = psi[l, i]
+            for c2 in range(i + 1, N + 1):
+                M[2 + i, c2 + 1] += g * Q[c2]
+            M[1, 2 + i] -= ts * g
+            b[2 + i] -= g * r
+    M[1, 1] = p[8] + m_R / H1
+    for r2 in range(nd):               # symmetric fill
+        for c2 in range(r2):
+            M[r2, c2] = M[c2, r2]
     b[0] += (math.pi / 2 - th) - 2.0 * zeta * dth                   # spring, damper
     for i in range(N):
         acc = 0.0
@@ -224,8 +246,9 @@ def accel(y, p, out):
     (theta'' = 0) rows imposed, solved by Cholesky (M is symmetric positive definite)."""
     N = int(p[4])
     nd = N + 2
-    M = np.empty((nd, nd))
-    b = np.empty(nd)
+    work = np.empty(nd * (nd + 1))
+    M = work[:nd * nd].reshape((nd, nd))
+    b = work[nd * nd:]
     assemble(y, p, M, b)
     for r in range(2):                       # r = 0: theta locked (p[7]); r = 1: hub fixed (p[6])
         if p[7 - r] != 0.0:
@@ -270,7 +293,7 @@ def mass_matrix(y, p) -> np.ndarray:
 def energy(y, p) -> float:
     """T + V over kbar (conserved without the damper)."""
     nd = int(p[4]) + 2
-    _, _, _, _, _, K = _unpack(p)
+    K = _unpack(p)[-1]
     y = np.asarray(y, dtype=float)
     xd, q = y[nd:], y[2:nd]
     return float(0.5 * xd @ mass_matrix(y, p) @ xd + 0.5 * (math.pi / 2 - y[0]) ** 2
