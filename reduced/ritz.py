@@ -45,11 +45,15 @@ def default_modes(k: float) -> int:
     return 2 if k <= 0.3 else 4 if k <= 2.0 else 8 if k <= 10.0 else 16
 
 
-TOLERANCES = Tolerances(rtol=1e-6, atol=1e-8)
-"""Integration tolerances of this level.  Against rtol 1e-10 (N = 4, k = 1): tau_D moves by 2e-10
-(zeta = 0.02) and 4e-7 (zeta = 0, where the release excites every mode), w_lock by 5e-10 and
-2e-7, far below the truncation error in N (>= 1e-5), in 35 % of the steps (the step is set by
-resolving the highest mode's vibration, ~6 steps per period at this tolerance)."""
+TOLERANCES = Tolerances(rtol=1e-5, atol=1e-7)
+"""Integration tolerances of this level: the loosest whose error stays far below the truncation
+in N.  Against rtol 1e-11 (bench/bench_ritz.py, docs/ritz.md): damped (zeta = 0.02, the default
+N, k = 0.01 .. 100, both hubs) tau_D and w_lock move by <= 6e-8, against a truncation error in N
+of >= 1.5e-5 (the default N against 2N, k <= 10, docs/ritz.md's table); undamped (zeta = 0, where
+the release excites every mode; k = 1, N = 4) by 2e-5, against a truncation of 9e-3 (N = 8).  rtol 1e-6 takes 1.3x the steps for no answer that
+matters (the threshold map's k* agree with rtol 1e-10's as often); rtol 1e-4 moves undamped
+tau_D by 1.4e-4.  The step is set by resolving the highest mode's vibration (about 6 steps a
+period at rtol 1e-6), so steps grow only as tol^(-1/8)."""
 
 _PEAK_POINTS = 16    # samples of M_R per post-lock-up step for the peak search (then refined)
 

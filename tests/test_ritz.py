@@ -131,13 +131,17 @@ def test_quadrature_rule_is_converged():
         assert abs(a.tau_D - b.tau_D) < 1e-9 and abs(a.w_lock - b.w_lock) < 1e-9
 
 
-@pytest.mark.parametrize("zeta,tol", [(0.02, 1e-8), (0.0, 2e-6)])
+@pytest.mark.parametrize("zeta,tol", [(0.02, 1e-8), (0.0, 5e-5)])
 def test_integration_tolerance_is_converged(zeta, tol):
-    """The level's tolerances against rtol 1e-11 (measured 2e-10 / 5e-10 damped, 4e-7 / 2e-7
-    undamped, where the release excites every mode)."""
+    """The level's tolerances against rtol 1e-11 (measured 1.4e-9 / 9e-10 damped, 1.8e-5 / 2e-6
+    undamped, where the release excites every mode), and at most 1 % of the truncation in N
+    (N = 4 against 8) that they must not hide."""
     case = Case(1.0, zeta=zeta)
     a, b = deploy(case, "ritz"), deploy(case, "ritz", tol=TIGHT)
-    assert abs(a.tau_D - b.tau_D) < tol and abs(a.w_lock - b.w_lock) < tol
+    c = deploy(case, "ritz", modes=2 * a.info["modes"], tol=TIGHT)
+    for q in ("tau_D", "w_lock"):
+        err, trunc = abs(getattr(a, q) - getattr(b, q)), abs(getattr(c, q) - getattr(b, q))
+        assert err < tol and err < 1e-2 * trunc, (q, err, trunc)
     assert abs(a.histories.theta[-1] - math.pi / 2) < 1e-12
 
 
