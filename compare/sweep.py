@@ -175,9 +175,14 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
             for c in chunks:
                 record(_run_chunk(c, cache))
         else:
+            # the first point here, before the pool: the workers are forked from this process, so
+            # they inherit the engine's imports and loaded code (numba's compiled integrator, ~1.4 s a
+            # cold process) instead of each loading them again, in every sweep
+            record(_run_chunk(chunks[0][:1], cache))
+            chunks[0] = chunks[0][1:]
             pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),))
             try:
-                for fut in as_completed([pool.submit(_run_chunk, c, cache) for c in chunks]):
+                for fut in as_completed([pool.submit(_run_chunk, c, cache) for c in chunks if c]):
                     record(fut.result())
             except BaseException:       # Ctrl-C, a broken worker: end now; stored points stay
                 _kill_workers(pool)
