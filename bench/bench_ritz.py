@@ -11,7 +11,8 @@ threshold map computed with it, measured side by side in one run.
    (b) the cheapest one within ritz's own truncation error (|ritz(N) - ritz(16)|) in both, since
    ritz's closeness in (a) may be partly a cancellation.
 2. The threshold map of ``boomdeploy reproduce`` (FULL plan: 24 cells of (m_R, m_T), its k scan
-   and bisections, both criteria) with the ritz engine on 2 worker processes, no cache.
+   guided by the f4 and linear maps as reproduce guides it, and bisections, both criteria) with
+   the ritz engine on 2 worker processes, no cache; its k* printed, to compare across revisions.
 
 Targets (issue 14): one solve <= 10 ms and >= 50x faster than Exudyn at equal agreement; the map
 <= 10 s on 2 cores.  The machine is shared: read the ratios.
@@ -19,6 +20,7 @@ Targets (issue 14): one solve <= 10 ms and >= 50x faster than Exudyn at equal ag
 from __future__ import annotations
 
 import argparse
+import resource
 import statistics
 import tempfile
 import time
@@ -27,13 +29,20 @@ from pathlib import Path
 
 from boomdeploy import Case
 from boomdeploy.compare.engines import ReducedEngine
-from boomdeploy.compare.reproduce import FULL, Run, threshold
+from boomdeploy.compare.reproduce import FULL, GUIDES, Run, threshold
 from boomdeploy.models import deploy as exudyn
 from boomdeploy.reduced import deploy
 from boomdeploy.reduced.ritz import default_modes
 
 warnings.simplefilter("ignore", DeprecationWarning)
 GRID = [(n, dt) for n in (4, 8, 16, 32) for dt in (4e-3, 2e-3, 1e-3, 5e-4)]
+
+
+def cpu_seconds():
+    """User + system CPU seconds of this process and its finished children (the pool workers):
+    on a shared machine the wall time also counts other sessions' load."""
+    return sum(getattr(resource.getrusage(who), f) for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
+               for f in ("ru_utime", "ru_stime"))
 
 
 def median_time(fn, repeats):
@@ -85,17 +94,26 @@ def one_solve(zeta, repeats):
 
 
 def threshold_map(workers):
+    """The ritz map as ``reproduce`` computes it: its scan guided by the f4 and linear maps
+    (compare/reproduce.py GUIDES; computed first, timed apart), then the bisections."""
     cells = [(mr, mt) for mt in FULL.map_m_T for mr in FULL.map_m_R]
-    deploy(Case(1.0), "ritz")
     with tempfile.TemporaryDirectory() as tmp:
         run = Run(Path(tmp), FULL, workers=workers, progress=False)
         t = time.perf_counter()
-        maps = threshold(run, lambda: ReducedEngine("ritz"), cells)
-        wall = time.perf_counter() - t
-        n = len(list(Path(tmp, "cache").glob("*.json")))
+        guides = [m for name in GUIDES["ritz"] for m in threshold(run, lambda: ReducedEngine(name), cells).values()]
+        t_guides = time.perf_counter() - t
+        n_guides = len(list(Path(tmp, "cache").glob("*.json")))
+        t, cpu = time.perf_counter(), cpu_seconds()
+        maps = threshold(run, lambda: ReducedEngine("ritz"), cells, guides)
+        wall, cpu = time.perf_counter() - t, cpu_seconds() - cpu
+        n = len(list(Path(tmp, "cache").glob("*.json"))) - n_guides
     found = sum(v == v for m in maps.values() for v in m.values())
-    print(f"\n2. threshold map with ritz (FULL plan, {len(cells)} cells, both criteria): {wall:.1f} s for {n} "
-          f"solves on {workers} workers, {found} of {2 * len(cells)} thresholds found (target <= 10 s)")
+    print(f"\n2. threshold map with ritz (FULL plan, {len(cells)} cells, both criteria, guided by "
+          f"{' and '.join(GUIDES['ritz'])} as in reproduce): {wall:.1f} s for {n} solves on {workers} workers "
+          f"(pool start included; {cpu:.1f} CPU s of this process and its workers), {found} of {2 * len(cells)} thresholds found (target <= 10 s); "
+          f"the guides' maps before it: {t_guides:.1f} s for {n_guides} solves")
+    for crit, m in maps.items():
+        print(f"   k* {crit}: " + " ".join(f"{m[c]:.4g}" for c in cells))
 
 
 if __name__ == "__main__":
