@@ -132,7 +132,7 @@ def integrate_deployment(case: Case, model: str, sid: int, p: np.ndarray, n: int
     """Run system ``sid`` (parameters p, n states, (theta, v, deflections, rates)) from rest to
     lock-up and turn the outcome into a Deployment, once for every reduced level.
 
-    ``observe(y)`` maps states (n, ...) to (theta, v/L, w/L); ``info`` is the level's own record;
+    ``observe(y)`` maps states (n, ...), or their first half (the positions), to (theta, v/L, w/L); ``info`` is the level's own record;
     ``warn(t, y)`` its caveats at the last state."""
     tau_max = tol.limit(case)
     try:
@@ -171,5 +171,6 @@ def _histories(ts, ys, Fs, dtau, observe):
     continuous extension (as accurate as the steps themselves)."""
     n = max(2, int(math.ceil(ts[-1] / dtau)) + 1)
     tau = np.linspace(0.0, ts[-1], n)
-    theta, v, w = observe(dense(ts, ys, Fs, tau))
+    half = ys.shape[1] // 2                # the observed quantities are positions: not the rates
+    theta, v, w = observe(dense(ts, ys[:, :half], Fs[:, :, :half], tau))
     return Histories(tau=tau, theta=theta, v=v, w=w)
