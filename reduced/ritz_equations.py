@@ -175,8 +175,9 @@ def assemble(y, p, M, b):
 
         b_a = -sum_lm Psi_la T_lm phi_m'^2 sin(phi_l - phi_m),   b_v = sum_m tau_m cos(phi_m) phi_m'^2,
 
-    the same equations as summing the point masses one by one, in O(n_g^2 N) instead of
-    O(n_g^2 N) twice over and the nodes' Jacobians.  Then b gets -dV/dx + Q.
+    the same equations as summing the point masses' Jacobians J_j^T mu_j J_j one by one, at half
+    the work (one n_g x n_g product with Psi instead of two for the Jacobians).  Then b gets
+    -dV/dx + Q.
     """
     k, zeta, m_R = p[0], p[1], p[3]
     N, n_g, psi, psiT, T, tau, K = _unpack(p)
