@@ -132,8 +132,8 @@ def integrate_deployment(case: Case, model: str, sid: int, p: np.ndarray, n: int
     """Run system ``sid`` (parameters p, n states, (theta, v, deflections, rates)) from rest to
     lock-up and turn the outcome into a Deployment, once for every reduced level.
 
-    ``observe(y)`` maps states (n, ...), or their first half (the positions), to (theta, v/L, w/L); ``info`` is the level's own record;
-    ``warn(t, y)`` its caveats at the last state."""
+    ``observe(y)`` maps states (n, ...), or their first half (the positions), to (theta, v/L,
+    w/L); ``info`` is the level's own record; ``warn(t, y)`` its caveats at the last state."""
     tau_max = tol.limit(case)
     try:
         status, ts, ys, Fs, n_rhs = deploy_compiled(sid, p, np.zeros(n), 0.0, tol.rtol, tol.atol, tau_max,
