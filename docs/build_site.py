@@ -47,12 +47,30 @@ def execute(nb, cwd: Path):
     ``cwd``; its outputs are filled in.  Raises nbclient's CellExecutionError on a failing cell."""
     import nbclient
 
-    # shutdown "immediate": after the last cell the outputs are complete; the graceful shutdown of
-    # the kernel that displayed ipywidgets (notebook 05) waited ~5 min for it to exit (measured:
-    # 05 then took 3.2 s instead of ~300 s)
-    nbclient.NotebookClient(nb, kernel_name=KERNEL, timeout=CELL_TIMEOUT, shutdown_kernel="immediate",
-                            resources={"metadata": {"path": str(cwd)}}).execute()
+    client = nbclient.NotebookClient(nb, kernel_name=KERNEL, timeout=CELL_TIMEOUT, shutdown_kernel="immediate",
+                                     resources={"metadata": {"path": str(cwd)}})
+    client.widget_registry["@jupyter-widgets/output"]["OutputModel"] = _output_widget()
+    client.execute()
     return nb
+
+
+@functools.cache
+def _output_widget():
+    """nbclient's stand-in for an ipywidgets Output widget (notebook 05's ``interactive`` has one),
+    keeping what it captures in the notebook's widget state but sending nothing back to the kernel.
+
+    nbclient's own sends the captured outputs back on the shell socket while it is waiting for the
+    cell's execute_reply on that same socket; when the reply comes in during the send (a loaded
+    machine: the fresh-clone CI run), its poll of the socket misses the message and wakes only
+    at the cell timeout, CELL_TIMEOUT (notebook 05 took ~300 s there, 5 s elsewhere; nbclient
+    issue #312).  No kernel of ours reads that state back, so not sending it loses nothing."""
+    from nbclient.output_widget import OutputWidget
+
+    class CapturedOutput(OutputWidget):
+        def sync_state(self) -> None:
+            pass
+
+    return CapturedOutput
 
 
 def write_executed(dest: Path, executed: dict | None = None) -> None:
