@@ -415,10 +415,16 @@ def _certify(args) -> int:
 def _reproduce(args) -> int:
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    from .compare import manifest
     from .compare.files import check_folder
-    from .compare.reproduce import FULL, QUICK, reproduce
 
     check_folder("--out", args.out)
+    index = manifest.fresh(args.out, "quick" if args.quick else "full")   # warm: no numba, exudyn, matplotlib
+    if index is not None:
+        print(f"{index} is up to date (same source, libraries and plan; {manifest.NAME})")
+        return 0
+    from .compare.reproduce import FULL, QUICK, reproduce
+
     index = reproduce(args.out, QUICK if args.quick else FULL, workers=args.workers,
                       progress=not args.quiet)
     print(f"wrote {index}")

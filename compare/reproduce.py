@@ -37,8 +37,8 @@ from ..reduced.levels import MEMO as LEVELS5    # the memo's approximation level
 from .engines import ExudynEngine, ReducedEngine, safe_run
 from .files import atomic_write, write_table
 from .progress import Progress
-from .sweep import Point, _worker_init, sweep
-from . import figures, reference
+from .sweep import Point, _kill_workers, _worker_init, sweep
+from . import figures, manifest, reference
 
 INF = math.inf
 
@@ -89,11 +89,38 @@ class Run:
     progress: Progress = field(default_factory=lambda: Progress(enabled=False))
     files: list = field(default_factory=list)
     figures: list = field(default_factory=list)     # queued: (name, drawing), see ``save``
+    _pool: ProcessPoolExecutor | None = field(default=None, init=False, repr=False)
+
+    @property
+    def n_workers(self) -> int:
+        return self.workers or os.cpu_count() or 1
+
+    @property
+    def pool(self) -> ProcessPoolExecutor | None:
+        """The run's process pool (None with one worker), made on first use and kept for all its
+        sweeps, histories and figures: each worker loads a compiled level (numba's cache, ~0.4 s)
+        or a library once in the run, not once a sweep (the threshold map's bisection rounds are
+        ~50 sweeps)."""
+        if self._pool is None and self.n_workers > 1:
+            self._pool = ProcessPoolExecutor(self.n_workers, initializer=_worker_init, initargs=(os.getpid(),))
+        return self._pool
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, *_):
+        """End the pool: at once on an error or Ctrl-C (the finished points are in the cache)."""
+        if self._pool is not None:
+            if kind is None:
+                self._pool.shutdown()
+            else:
+                _kill_workers(self._pool)
+            self._pool = None
 
     def sweep(self, engines, cases):
         """The rows of a cached sweep, counted in the current stage of the run's progress."""
-        return sweep(engines, cases, cache_dir=self.out / "cache", workers=self.workers,
-                     progress=self.progress).rows
+        return sweep(engines, cases, cache_dir=self.out / "cache", workers=self.n_workers,
+                     progress=self.progress, pool=self.pool).rows
 
     def deployments(self, pairs) -> list:
         """Whole Deployments (histories included) of (engine, case) pairs, for the figures that plot
@@ -109,10 +136,8 @@ class Run:
             except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ValueError):
                 pass
         todo = list({p.key: p for p in points if p.key not in got}.values())
-        workers = min(len(todo), self.workers or os.cpu_count() or 1)
-        if workers > 1:
-            with ProcessPoolExecutor(workers, initializer=_worker_init, initargs=(os.getpid(),)) as pool:
-                results = list(pool.map(_deployment, todo))
+        if todo and self.pool is not None:
+            results = list(self.pool.map(_deployment, todo))
         else:
             results = [_deployment(p) for p in todo]
         for p, r in zip(todo, results):
@@ -141,16 +166,12 @@ class Run:
                     all((self.out / f"{name}.{ext}").exists() for ext in ("png", "pdf"))):
                 todo.append((self.out, name, draw, digest))
         self.figures = []
-        if not todo:
-            return
-        workers = min(len(todo), self.workers or os.cpu_count() or 1)
-        if workers == 1:
+        if todo and self.pool is not None:
+            for fut in as_completed([self.pool.submit(_render, *job) for job in todo]):
+                fut.result()
+        else:
             for job in todo:
                 _render(*job)
-            return
-        with ProcessPoolExecutor(workers, initializer=_worker_init, initargs=(os.getpid(),)) as pool:
-            for fut in as_completed([pool.submit(_render, *job) for job in todo]):
-                fut.result()
 
     def table(self, rows, name: str, caption: str, meta: dict):
         for ext in ("csv", "md"):
@@ -470,23 +491,22 @@ def threshold(run: Run, make_engine, cells, guides=()) -> dict:
             break
         got.update(rows_of({c: more.get(c, []) for c in cells}))
         windows = {c: sorted(set(windows[c]) | set(more.get(c, []))) for c in cells}
-    out = {}
+    brackets = {}                       # {(criterion, cell): (k not past, k past) or None}
     for criterion in CRITERIA:
-        brackets = {}
         for cell in cells:
             rs = [got[(cell, k)] for k in windows[cell]]
             i = next((j for j, r in enumerate(rs) if beyond(criterion, r, tr[cell])), None)
-            brackets[cell] = (rs[i - 1]["k"], rs[i]["k"]) if i else None
-        for _ in range(run.plan.map_bisections):
-            mids = {c: math.sqrt(a * b) for c, (a, b) in ((c, br) for c, br in brackets.items() if br)}
-            if not mids:
-                break
-            rs = run.sweep([engine], [Case(m, m_T=c[1], m_R=c[0]) for c, m in mids.items()])
-            for (c, m), r in zip(mids.items(), rs):
-                a, b = brackets[c]
-                brackets[c] = (a, m) if beyond(criterion, r, tr[c]) else (m, b)
-        out[criterion] = {c: math.nan if br is None else math.sqrt(br[0] * br[1]) for c, br in brackets.items()}
-    return out
+            brackets[(criterion, cell)] = (rs[i - 1]["k"], rs[i]["k"]) if i else None
+    for _ in range(run.plan.map_bisections):     # both criteria's brackets in one sweep a round
+        mids = {key: math.sqrt(br[0] * br[1]) for key, br in brackets.items() if br}
+        if not mids:
+            break
+        rs = run.sweep([engine], [Case(m, m_T=c[1], m_R=c[0]) for (_, c), m in mids.items()])
+        for ((criterion, c), m), r in zip(mids.items(), rs):
+            a, b = brackets[(criterion, c)]
+            brackets[(criterion, c)] = (a, m) if beyond(criterion, r, tr[c]) else (m, b)
+    return {criterion: {c: math.nan if (br := brackets[(criterion, c)]) is None else math.sqrt(br[0] * br[1])
+                        for c in cells} for criterion in CRITERIA}
 
 
 def do_threshold_map(run: Run):
@@ -517,14 +537,19 @@ def do_threshold_map(run: Run):
 
 def reproduce(out: str | Path, plan: Plan = FULL, *, workers: int | None = None, progress: bool = True) -> Path:
     """Regenerate everything into ``out``; returns the path of the index page.  ``progress``: show
-    the stage being computed, its runs done of all and the time left on stderr (compare/progress.py)."""
+    the stage being computed, its runs done of all and the time left on stderr (compare/progress.py).
+    When ``out`` holds the files of a finished run of this plan by this source and these libraries,
+    unchanged (compare/manifest.py), nothing is recomputed or rewritten."""
     from .claims import claims, errata_consequences, one_mode_vs_full
 
+    done = manifest.fresh(out, plan_name(plan))
+    if done is not None:
+        return done
     t0 = time.perf_counter()
     run = Run(Path(out), plan, workers, Progress(stages=10, enabled=progress))
     run.out.mkdir(parents=True, exist_ok=True)
     stage = run.progress.stage
-    with run.progress:
+    with run, run.progress:
         stage("figs 3-4: frequencies and linear theta histories")
         do_fig3(run)
         do_fig4(run)
@@ -553,7 +578,15 @@ def reproduce(out: str | Path, plan: Plan = FULL, *, workers: int | None = None,
     elapsed = time.perf_counter() - t0
     index = run.out / "index.md"
     atomic_write(index, _index(run, rows, elapsed))
+    manifest.write(run.out, plan_name(plan), ["index.md", *(f"{name}.{ext}" for kind, name, _ in run.files
+                                                            for ext in (("png", "pdf") if kind == "figure" else ("csv", "md")))])
     return index
+
+
+def plan_name(plan: Plan):
+    """What names a plan in the manifest: "quick" or "full" (their grids are in the source, which
+    the manifest hashes), else the plan's grids."""
+    return "quick" if plan == QUICK else "full" if plan == FULL else _plan_meta(plan)
 
 
 def _index(run: Run, claim_rows, elapsed) -> str:

@@ -121,9 +121,12 @@ class SweepResult:
 
 def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathLike | None = None,
           workers: int | None = None, scheduler: str | None = None, progress: Progress | bool = True,
-          chunk: int | None = None, refresh: bool = False) -> SweepResult:
+          chunk: int | None = None, refresh: bool = False,
+          pool: ProcessPoolExecutor | None = None) -> SweepResult:
     """Every engine on every case.  workers: processes of a local pool (default: all cores; 1
-    runs in this process); scheduler: the address of a Dask distributed scheduler instead;
+    runs in this process); pool: a pool of ``workers`` processes to use instead of a new one (a
+    job of many sweeps keeps one: its workers load each compiled level once, not once a sweep;
+    its owner ends it, also on an error); scheduler: the address of a Dask distributed scheduler instead;
     refresh: compute every point again (the cache is written, not read); progress: a Progress
     whose current stage counts these points (compare/progress.py), True for a display of this
     sweep alone, False for none.  Before the first point: each engine's optional ``check(case)``
@@ -171,16 +174,19 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
                         for key, r in pairs:
                             cache.store(key, r)
                     record(pairs)
+        elif pool is not None and chunks:
+            for fut in as_completed([pool.submit(_run_chunk, c, cache) for c in chunks]):
+                record(fut.result())
         elif workers == 1 or len(chunks) <= 1:
             for c in chunks:
                 record(_run_chunk(c, cache))
         else:
-            pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),))
+            own = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),))
             try:
-                for fut in as_completed([pool.submit(_run_chunk, c, cache) for c in chunks]):
+                for fut in as_completed([own.submit(_run_chunk, c, cache) for c in chunks]):
                     record(fut.result())
             except BaseException:       # Ctrl-C, a broken worker: end now; stored points stay
-                _kill_workers(pool)
+                _kill_workers(own)
                 raise
-            pool.shutdown()
+            own.shutdown()
     return SweepResult(rows=[done[key] for key in keys], computed=len(todo), cached=cached)

@@ -71,6 +71,9 @@ def test_figure_data_are_the_engines_numbers(out):
 def test_rerun_reads_the_cache(out, capsys):
     import time
 
+    from boomdeploy.compare import manifest
+
+    (out / manifest.NAME).unlink()      # else the manifest says nothing changed (the next test)
     made = {name: (out / f"{name}.png").stat().st_mtime_ns for name in FIGURES}
     t = time.perf_counter()
     assert main(["reproduce", "--quick", "--out", str(out), "--workers", "1"]) == 0
@@ -84,6 +87,27 @@ def test_rerun_reads_the_cache(out, capsys):
     assert runs and runs[1] == runs[2] == str(len(QUICK.k_grid) * (5 + len(QUICK.exudyn)))
     row = rows(out / "threshold_map.csv")[0]
     assert not math.isnan(float(row["k_star_f4_deflection"])) and not math.isnan(float(row["k_star_f4_deploy_time"]))
+    assert (out / manifest.NAME).exists()
+
+
+def test_unchanged_rerun_checks_hashes_only(out, capsys):
+    """With the manifest of a finished run of the same plan, source and libraries, and every file
+    unchanged, a rerun imports no numerical library and rewrites nothing; a missing output makes
+    it go through the cache again, which writes that file back."""
+    import json
+    import subprocess
+    import sys
+
+    made = {p.name: p.stat().st_mtime_ns for p in out.iterdir() if p.is_file()}
+    code = ("import sys; from boomdeploy.cli import main; "
+            f"assert main(['reproduce', '--quick', '--out', {str(out)!r}]) == 0; "
+            "print(sorted(m for m in ('numba', 'scipy', 'matplotlib', 'exudyn', 'sympy') if m in sys.modules))")
+    printed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert "is up to date" in printed and json.loads(printed.splitlines()[-1].replace("'", '"')) == []
+    assert {p.name: p.stat().st_mtime_ns for p in out.iterdir() if p.is_file()} == made
+    (out / "fig3_frequencies.png").unlink()
+    assert main(["reproduce", "--quick", "--out", str(out), "-q", "--workers", "1"]) == 0
+    assert "wrote" in capsys.readouterr().out and (out / "fig3_frequencies.png").stat().st_size > 10_000
 
 
 def test_threshold_criteria_follow_their_definitions(out):
