@@ -8,13 +8,16 @@ the run and its pool workers, less noisy than wall time on a loaded machine) are
 median, and their ratios.  Then the warm run (everything cached) on the last new output folder,
 and the claims verdicts of both revisions side by side (any that differ are listed).
 
-The old revision needs its own checkout and venv (once, from the pip cache):
-    git worktree add /tmp/old f0a8030
+The old revision needs its own checkout and venv (once, from the pip cache), and one run before
+the pair so that its numba cache is compiled (a first run compiles for a minute):
+    git worktree add /tmp/old f0a8030      # or --detach /tmp/main main, to measure against main
     python3 -m venv /tmp/old/.venv && /tmp/old/.venv/bin/pip install -q -e /tmp/old[test]
+    (cd /tmp && /tmp/old/.venv/bin/python -m boomdeploy reproduce --quick --out /tmp/warmup -q)
 
 Targets (issue 15): cold <= 1/3 of f0a8030's time, the same claims verdicts; warm <= 3 s.
 
 Run: .venv/bin/python bench/bench_reproduce.py [--old /tmp/old] [--repeats 2] [--warm 3]
+(the label printed for the old revision is its checkout's commit)
 """
 from __future__ import annotations
 
@@ -58,6 +61,8 @@ def main():
     ap.add_argument("--warm", type=int, default=3, help="warm runs of this checkout")
     a = ap.parse_args()
     old_py = str(Path(a.old) / ".venv" / "bin" / "python")
+    old = subprocess.run(["git", "-C", a.old, "rev-parse", "--short", "HEAD"], capture_output=True,
+                         text=True).stdout.strip() or "old"        # the label of the older revision
     new_py = sys.executable
     work = Path(tempfile.mkdtemp(prefix="bench_reproduce_")).resolve()
     res = {"old": [], "new": []}
@@ -70,16 +75,16 @@ def main():
     warm = [timed(new_py, work / f"new{a.repeats - 1}") for _ in range(a.warm)]
     print()
     print(f"{'':14}{'wall s':^32}{'CPU s':^32}")
-    for name, rs in (("f0a8030 cold", res["old"]), ("this cold", res["new"]), ("this warm", warm)):
+    for name, rs in ((f"{old} cold", res["old"]), ("this cold", res["new"]), ("this warm", warm)):
         print(f"{name:<14}{stats([r[0] for r in rs])}   {stats([r[1] for r in rs])}")
     for q, j in (("wall", 0), ("CPU", 1)):
         o, n = [r[j] for r in res["old"]], [r[j] for r in res["new"]]
         pairs = [b / a_ for a_, b in zip(o, n)]
-        print(f"ratio this/f0a8030 cold, {q}: median {statistics.median(n) / statistics.median(o):.3f}, "
+        print(f"ratio this/{old} cold, {q}: median {statistics.median(n) / statistics.median(o):.3f}, "
               f"per pair {', '.join(f'{x:.3f}' for x in pairs)} (target <= 0.333)")
     print(f"warm: median {statistics.median(r[0] for r in warm):.2f} s wall (target <= 3 s)")
     old_v, new_v = verdicts(work / "old0"), verdicts(work / "new0")
-    print("\nclaims verdicts (f0a8030 -> this):")
+    print(f"\nclaims verdicts ({old} -> this):")
     for cid in sorted(set(old_v) | set(new_v), key=lambda c: int(c[1:])):
         o, n = old_v.get(cid, ("-", "")), new_v.get(cid, ("-", ""))
         mark = "same" if o[0] == n[0] else "DIFFERS"
