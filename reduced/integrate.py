@@ -9,12 +9,15 @@ solved for (the RK step itself is the interpolant, as accurate as any accepted s
 Systems: the generated levels (reduced/_generated.py, 6 states, sid >= 0) and the ritz level
 (reduced/ritz_equations.py, 2 (N + 2) states, sid = RITZ), all with the state layout
 (theta, v, deflections..., their rates); one float array p carries each system's parameters.
-(numba's on-disk cache of this module does not notice edits of the modules it calls: after
-changing _generated.py or ritz_equations.py, delete reduced/__pycache__/*.nbi, *.nbc.)
+numba's on-disk cache of this module is keyed on this file alone, but its machine code inlines
+the right-hand sides of the modules it calls; ``_flush_if_callees_changed`` keeps their hash
+beside the cache and empties it when they change.
 """
 from __future__ import annotations
 
+import hashlib
 import math
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -330,3 +333,37 @@ def dense(ts, ys, Fs, tau):
         y += F
         y *= x if r % 2 == 0 else 1 - x
     return (y + ys[i]).T
+
+
+def _flush_if_callees_changed() -> None:
+    """Empty this module's numba cache when _generated.py or ritz_equations.py changed since it was
+    written: numba checks only this file's time stamp, so after an edit of the right-hand sides
+    the stale machine code ran (seen in this wave: after ritz_equations' mass-matrix change,
+    ritz's tau_D was 0.822 at every k, with no error)."""
+    here = Path(__file__).parent
+    digest = hashlib.sha256(b"".join((here / f).read_bytes() for f in ("_generated.py", "ritz_equations.py")))
+    dispatchers = [f for f in globals().values() if getattr(f, "_cache", None) is not None
+                   and getattr(getattr(f, "py_func", None), "__module__", None) == __name__]
+    if dispatchers:
+        flush_stale(dispatchers, Path(dispatchers[0]._cache.cache_path) / "integrate.callees.sha256",
+                    digest.hexdigest())
+
+
+def flush_stale(dispatchers, stamp: Path, digest: str) -> bool:
+    """Flush the dispatchers' disk caches unless ``stamp`` holds ``digest``; then write it.
+    True when they were flushed."""
+    try:
+        if stamp.read_text() == digest:
+            return False
+    except OSError:
+        pass
+    for f in dispatchers:
+        f._cache.flush()
+    try:
+        stamp.write_text(digest)
+    except OSError:           # a read-only cache folder: numba does not write there either
+        pass
+    return True
+
+
+_flush_if_callees_changed()

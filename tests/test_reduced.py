@@ -1,5 +1,7 @@
 """Physics of the reduced levels: closed forms, rigid limits, conservation laws, statuses."""
+import hashlib
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -232,3 +234,22 @@ def test_first_passage_does_not_depend_on_the_step_size():
             tight = deploy(Case(k), level, Tolerances(rtol=1e-12, atol=1e-14))
             assert loose.locked and tight.locked
             assert abs(loose.tau_D - tight.tau_D) < 1e-3, (level, k, loose.tau_D, tight.tau_D)
+
+
+def test_compiled_cache_is_emptied_when_the_right_hand_sides_change(tmp_path):
+    """numba keys integrate.py's disk cache on that file alone; the hash of the modules it inlines
+    (ritz_equations.py, _generated.py) is kept beside it, and another hash empties the cache."""
+    from types import SimpleNamespace
+
+    from boomdeploy.reduced import integrate as I
+
+    flushed = []
+    fake = SimpleNamespace(_cache=SimpleNamespace(flush=lambda: flushed.append(1)))
+    stamp = tmp_path / "integrate.callees.sha256"
+    assert I.flush_stale([fake], stamp, "a") and flushed == [1]        # no stamp yet: flushed
+    assert not I.flush_stale([fake], stamp, "a") and flushed == [1]    # unchanged sources: kept
+    assert I.flush_stale([fake], stamp, "b") and flushed == [1, 1]     # an edit: flushed again
+    real = I.deploy_compiled._cache
+    assert (Path(real.cache_path) / "integrate.callees.sha256").read_text() == \
+        hashlib.sha256(b"".join((Path(I.__file__).parent / f).read_bytes()
+                                for f in ("_generated.py", "ritz_equations.py"))).hexdigest()
