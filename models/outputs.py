@@ -117,20 +117,22 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
         hub, hub_t = Q[:, i], V[:, i]
     series = {"hub_x": hub[:, 0], "hub_y": hub[:, 1], "hub_angle": hub[:, 2],
               "kinetic_energy": 0.5 * np.einsum("ij,ij->i", MV, V)}
-    ux, uy, ur = np.zeros_like(Q), np.zeros_like(Q), np.zeros_like(Q)   # rigid motions at each sample
+    # momenta u' M v for the rigid motions u: translation along x, y and rotation about the origin
+    P_x, P_y, H = np.zeros(N), np.zeros(N), np.zeros(N)
     if model.hub_node is not None:
         i = model.node_indices(model.hub_node)
-        ux[:, i[0]], uy[:, i[1]] = 1.0, 1.0
-        ur[:, i] = np.stack([-hub[:, 1], hub[:, 0], np.ones(N)], axis=1)
+        P_x, P_y = MV[:, i[0]].copy(), MV[:, i[1]].copy()
+        H = -hub[:, 1] * MV[:, i[0]] + hub[:, 0] * MV[:, i[1]] + MV[:, i[2]]
     strain, spring = np.zeros(N), np.zeros(N)
     c, s_ = np.cos(hub[:, 2]), np.sin(hub[:, 2])
     for b in model.booms:
         k = b.index
         X = _boom_nodes(model, b, Q)
         idx = np.array([model.node_indices(n) for n in b.nodes])
-        ux[:, idx[:, 0]], uy[:, idx[:, 1]] = 1.0, 1.0
-        ur[:, idx[:, 0]], ur[:, idx[:, 1]], ur[:, idx[:, 2]], ur[:, idx[:, 3]] = \
-            -X[..., 1], X[..., 0], -X[..., 3], X[..., 2]
+        B = MV[:, idx]                                    # samples x nodes x (x, y, slope_x, slope_y)
+        P_x += B[..., 0].sum(axis=1)
+        P_y += B[..., 1].sum(axis=1)
+        H += (-X[..., 1] * B[..., 0] + X[..., 0] * B[..., 1] - X[..., 3] * B[..., 2] + X[..., 2] * B[..., 3]).sum(axis=1)
         # root angle relative to the hub (assembly.root_angle, per sample)
         sx, sy = X[:, 0, 2], X[:, 0, 3]
         vx, vy = V[:, idx[0, 2]], V[:, idx[0, 3]]
@@ -152,8 +154,7 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
         locked = stage >= locked_at.get(k, np.inf)
         spring += spring_energy(b, theta, locked)
     series["strain_energy"], series["spring_energy"] = strain, spring
-    series["P_x"], series["P_y"] = np.einsum("ij,ij->i", ux, MV), np.einsum("ij,ij->i", uy, MV)
-    series["H"] = np.einsum("ij,ij->i", ur, MV)
+    series["P_x"], series["P_y"], series["H"] = P_x, P_y, H
     return t, stage, series
 
 
