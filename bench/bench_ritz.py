@@ -102,13 +102,15 @@ def threshold_map(workers):
     (compare/reproduce.py GUIDES; computed first, timed apart), then the bisections."""
     cells = [(mr, mt) for mt in FULL.map_m_T for mr in FULL.map_m_R]
     with tempfile.TemporaryDirectory() as tmp:
-        run = Run(Path(tmp), FULL, workers=workers, progress=False)
         t = time.perf_counter()
-        guides = [m for name in GUIDES["ritz"] for m in threshold(run, lambda: ReducedEngine(name), cells).values()]
+        with Run(Path(tmp), FULL, workers=workers, progress=False) as run:
+            guides = [m for name in GUIDES["ritz"] for m in threshold(run, lambda: ReducedEngine(name), cells).values()]
         t_guides = time.perf_counter() - t
         n_guides = len(list(Path(tmp, "cache").glob("*.json")))
+        # a run of its own: its pool's workers are reaped at its end, so that their CPU is counted
         t, cpu = time.perf_counter(), cpu_seconds()
-        maps = threshold(run, lambda: ReducedEngine("ritz"), cells, guides)
+        with Run(Path(tmp), FULL, workers=workers, progress=False) as run:
+            maps = threshold(run, lambda: ReducedEngine("ritz"), cells, guides)
         wall, cpu = time.perf_counter() - t, cpu_seconds() - cpu
         n = len(list(Path(tmp, "cache").glob("*.json"))) - n_guides
     found = sum(v == v for m in maps.values() for v in m.values())
