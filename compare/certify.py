@@ -12,11 +12,24 @@ The rule, per case and quantity q in (tau_D, w_lock, theta_dot_lock, v_lock, M_R
 
 bar_ref: the reference's own error bar (0 where it has none); abs, rel: what this project allows an
 engine beyond it (1e-3 in tau_D, 2e-3 in w_lock and v_lock over L, 2 % of theta_dot_lock (+2e-2),
-1 % of M_R_peak (+2e-3)).  A quantity the reference does not give (nan) is not judged.  A case
-passes when the engine's status is the reference's and every judged quantity is inside.
-Fragile cases (the reference's theta came close to pi/2 before it crossed, Concern.FRAGILE_PASSAGE:
-a small change of the model can move the first passage to the near miss) are marked and judged
-with FRAGILE_FACTOR times the allowance.  The engine passes when every case passes.
+1 % of M_R_peak (+2e-3)).  A quantity the reference does not give (nan) is not judged, nor one it
+cannot give converged (compare.reference.not_converged, with the reason in the report): theta_dot_lock
+without damping, where the root rate is a modal series with no limit (the reference's two-grid bars
+failed to cover its error in 9 of 38 cases of bench/convergence_models.py; the MuJoCo chain gives
+24.0 and 12.4 at N = 20 and 40 against the reference's 8.75 +- 0.46 at k = 1).  A case passes when
+the engine's status is the reference's and every judged quantity is inside.
+
+Fragile cases (the reference's theta came within FRAGILE_MARGIN of pi/2 before it crossed,
+Concern.FRAGILE_PASSAGE: a small change of the model can move the first passage to the near miss)
+are marked and judged with FRAGILE_FACTOR times the allowance.  A fragile case also passes by
+crossing at one of the reference's near misses (ReferenceCase.near_misses): the reference came
+within its margin of pi/2 there, so a model that differs from it by more than that margin in theta
+may cross there instead, as the reference's own ladder does (fixed-mT1-k10-z0: n_el = 32 and 128
+cross at 0.52, 64 at 0.31).  That is judged strictly, with the plain allowance (no FRAGILE_FACTOR):
+tau_D against the near miss's tau, w_lock and v_lock against the reference's histories there;
+theta_dot_lock and M_R_peak are not judged (at a near miss the reference's theta has a maximum and
+its post-lock answer belongs to its own later passage).  The report says which way each fragile case
+passed.  The engine passes when every case passes.
 """
 from __future__ import annotations
 
@@ -62,6 +75,7 @@ class Check:
     bar: float
     allowed: float
     passed: bool | None
+    note: str = ""                   # why it is not judged
 
     @property
     def error(self) -> float:
@@ -80,6 +94,7 @@ class CaseReport:
     histories: PairErrors | None
     seconds: float
     problems: tuple[str, ...]
+    passage: str = ""                # fragile cases: how the first passage was judged
 
     @property
     def passed(self) -> bool:
@@ -95,6 +110,8 @@ class CaseReport:
             row[f"{c.quantity}_bar"] = c.bar
             row[f"d_{c.quantity}"] = c.error
             row[f"{c.quantity}_allowed"] = c.allowed
+        row["not_judged"] = "; ".join(f"{c.quantity}: {c.note}" for c in self.checks if c.passed is None)
+        row["passage"] = self.passage
         if self.histories is not None:
             row["theta_max_abs"] = self.histories.theta_max_abs
             row["w_max_abs"] = self.histories.w_max_abs
@@ -185,35 +202,64 @@ def reference_result(ref) -> Deployment:
                       theta_dot_lock=ref.theta_dot_lock, v_lock=ref.v_lock, histories=ref.histories)
 
 
+def _checks(ref, result: Deployment, factor: float, at=None) -> tuple[list[Check], list[str]]:
+    """The quantities of a locked result against the reference's answer, or (``at``: a NearMiss)
+    against the reference's histories at its near miss."""
+    skip = {n.quantity: n.reason for n in ref.not_converged}
+    if at is not None:
+        refs = {"tau_D": at.tau, "w_lock": at.w, "v_lock": at.v}
+        skip.update({q: f"not judged at a near miss (tau = {at.tau:.4g})" for q in ("theta_dot_lock", "M_R_peak")})
+    checks: list[Check] = []
+    problems: list[str] = []
+    for q in QUANTITIES:
+        r = refs[q] if at is not None and q in refs else getattr(ref, q)
+        bar, x = getattr(ref.errors, q), _value(result, q)
+        if not math.isfinite(r):
+            continue
+        allowed = TOLERANCES[q].allowed(r, bar, factor)
+        if q in skip:
+            checks.append(Check(q, x, r, bar, allowed, None, f"not judged: {skip[q]}"))
+            continue
+        ok = math.isfinite(x) and abs(x - r) <= allowed
+        checks.append(Check(q, x, r, bar, allowed, ok))
+        if not math.isfinite(x):
+            problems.append(f"{q}: the engine gives none" + (" (was it asked for the post-lock window?)"
+                                                             if q == "M_R_peak" else ""))
+        elif not ok:
+            problems.append(f"{q} = {x:.6g} differs from the reference {r:.6g} by {x - r:+.3g}, "
+                            f"more than the {allowed:.3g} allowed")
+    return checks, problems
+
+
 def judge(ref, result: Deployment, seconds: float) -> CaseReport:
     """One reference case against the engine's result (the rule of this module's docstring)."""
     fragile = bool(ref.fragile)
-    factor = FRAGILE_FACTOR if fragile else 1.0
     problems: list[str] = []
     checks: list[Check] = []
+    passage = ""
     if result.status is Status.FAILED:
         problems.append(f"failed: {result.reason}")
     elif result.status is not ref.status:
         problems.append(f"status {result.status.value}, the reference is {ref.status.value}")
     if result.status is ref.status is Status.LOCKED:
-        for q in QUANTITIES:
-            r, bar, x = getattr(ref, q), getattr(ref.errors, q), _value(result, q)
-            if not math.isfinite(r):
-                continue
-            allowed = TOLERANCES[q].allowed(r, bar, factor)
-            ok = math.isfinite(x) and abs(x - r) <= allowed
-            checks.append(Check(q, x, r, bar, allowed, ok))
-            if not math.isfinite(x):
-                problems.append(f"{q}: the engine gives none" + (" (was it asked for the post-lock window?)"
-                                                                 if q == "M_R_peak" else ""))
-            elif not ok:
-                problems.append(f"{q} = {x:.6g} differs from the reference {r:.6g} by {x - r:+.3g}, "
-                                f"more than the {allowed:.3g} allowed")
+        checks, found = _checks(ref, result, FRAGILE_FACTOR if fragile else 1.0)
+        passage = "at the reference's crossing" if fragile else ""
+        if found and fragile:
+            for miss in ref.near_misses:
+                alt, alt_found = _checks(ref, result, 1.0, at=miss)
+                if not alt_found:
+                    checks, found = alt, []
+                    passage = (f"at the reference's near miss at tau = {miss.tau:.4g} (theta {miss.margin:.2g} rad "
+                               f"below pi/2), not at its crossing at {ref.tau_D:.4g}")
+                    break
+            else:
+                passage = "neither at the reference's crossing nor at a near miss of it"
+        problems += found
     hist = None
     if result.histories is not None and ref.histories is not None:
         hist = pair_errors(result, reference_result(ref))
     return CaseReport(ref.name, ref.case, fragile, ref.status, result.status, result.reason, tuple(checks), hist,
-                      seconds, tuple(problems))
+                      seconds, tuple(problems), passage)
 
 
 def load_reference():

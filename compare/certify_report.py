@@ -34,9 +34,15 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
                               "quantity (" + "; ".join(f"{q}: abs {t.abs:g}, rel {t.rel:g}"
                                                        for q, t in TOLERANCES.items())
                               + f"). Fragile cases (a near first passage of pi/2 in the reference) are marked * and "
-                              f"allowed {FRAGILE_FACTOR:g} times as much. A quantity the reference does not give is "
-                              "not judged; a case passes when its status is the reference's and every judged "
-                              "quantity is inside.")]
+                              f"allowed {FRAGILE_FACTOR:g} times as much; a fragile case also passes by crossing at "
+                              "one of the reference's near misses (theta within 0.01 rad of pi/2 before its "
+                              "crossing: a model that differs by more than that gap may cross there), judged with "
+                              "the plain allowance: tau_D against the near miss's tau, w_lock and v_lock against the "
+                              "reference's histories there. A quantity the reference does not give is not judged, "
+                              "nor one it cannot give converged: theta_dot_lock without damping, whose modal series "
+                              "has no limit (its two-grid bars failed to cover its error in 9 of 38 cases of "
+                              "bench/convergence_models.py). A case passes when its status is the reference's and "
+                              "every judged quantity is inside.")]
     out.append(("h", 2, "Verdict per case"))
     out.append(("table", ["case", "k", "m_T", "m_R", "zeta", "status", "verdict", "seconds", "what is wrong"],
                 [[c.name + (" *" if c.fragile else ""), _num(c.case.k, "g"), _num(c.case.m_T, "g"),
@@ -53,11 +59,22 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
         for q in qs:
             ch = by.get(q)
             cells.append("-" if ch is None else f"{_num(ch.error, '+.2e')} ({_num(ch.bar, '.1e')}; "
-                         f"{_num(ch.allowed, '.1e')}){'' if ch.passed else ' FAIL'}")
+                         f"{_num(ch.allowed, '.1e')})" + {True: "", False: " FAIL", None: " not judged"}[ch.passed])
         h = c.histories
         cells.append("-" if h is None else _num(h.theta_max_abs, ".2e"))
         rows.append(cells)
     out.append(("table", ["case"] + [QUANT_LABEL[q] for q in qs] + ["max |theta - theta_ref|"], rows))
+    fragile = [c for c in cert.cases if c.fragile]
+    if fragile:
+        out.append(("h", 2, "Fragile cases: where the first passage was judged"))
+        out.append(("table", ["case", "verdict", "passage judged"],
+                    [[c.name, "pass" if c.passed else "FAIL", c.passage or "-"] for c in fragile]))
+    unjudged = sorted({ch.note for c in cert.cases for ch in c.checks if ch.passed is None})
+    if unjudged:
+        out.append(("h", 2, "Not judged"))
+        for note in unjudged:
+            who = [f"{ch.quantity} of {c.name}" for c in cert.cases for ch in c.checks if ch.note == note]
+            out.append(("p", f"{', '.join(who)}: {note}."))
     out.append(("h", 2, "Convergence in the engine's own discretisation"))
     if cert.convergence:
         out.append(("p", f"The cheapest non-fragile cases again on the refined engine {cert.convergence[0].refined}: "

@@ -264,10 +264,10 @@ ENERGY_GROWTH = 1e-4   # relative growth of the energy that counts as an unstabl
                        # grows exponentially and passes this within a few steps
 
 
-def _check(ch: Chain, where: str, hist=None) -> None:
+def _check(ch: Chain, where: str, hist=None, kind: type[RunFailure] = RunFailure) -> None:
     found = ch.warnings()
     if found:
-        raise RunFailure(Failure.SOLVER, f"MuJoCo warned {', '.join(found)} {where} (it resets the state on a "
+        raise kind(Failure.SOLVER, f"MuJoCo warned {', '.join(found)} {where} (it resets the state on a "
                                          "bad acceleration): the step dt is too large or the motion blew up", hist)
 
 
@@ -302,7 +302,9 @@ def deploy_phase(ch: Chain, tau_max: float, dtau_out: float, deadline: float):
                                               f"{new[grown[0], 0]:.6g} (the springs keep it and the damper only takes "
                                               "it): the RK4 step dt is unstable for this chain, take a smaller dt",
                              hist)
-        _check(ch, f"in the steps from tau = {state[0]:.6g}", hist)
+        # a bad acceleration inside the steps is the step's instability (measured: N = 80, k = 10 at
+        # dt omega_max = 0.25 reset at tau = 6e-4, ran at half that step), so the default step is halved
+        _check(ch, f"in the steps from tau = {state[0]:.6g}", hist, UnstableStep)
         if bad.any() and (not crossed.size or np.flatnonzero(bad)[0] < crossed[0]) \
                 or np.max(np.abs(hist.w)) > BLOW_UP:
             raise RunFailure(Failure.BLOW_UP, f"the motion blew up (|w/L| > {BLOW_UP:g} or not finite) before "
@@ -405,22 +407,43 @@ def _captured_warnings():
         mujoco.set_mju_user_warning(previous)
 
 
+def default_hinges(k: float) -> int:
+    """The default N for stiffness parameter k: 20 below k = 1, 40 up to k = 3, 60 above.
+
+    Measured on the reference table (docs/mujoco.md, bench/convergence_mujoco.py).  At large k the
+    root spring's moment, k pi/2 at release, bends the boom in a layer at the root that N = 20 does
+    not resolve: the root hinge carries the largest angle, and its peak curvature still grows with
+    N (5.3, 5.9, 6.6 at k = 10 for N = 10, 20, 40; 7.9, 9.9, 14.9 at k = 30), so N = 10-20 is
+    before the asymptotic range and the order looks like 1; from N = 20-40 on it is 2 (k = 10,
+    m_T = 2: tau_D off by -5.2e-3, -1.3e-3, -2.6e-4 at N = 20, 40, 60; k = 30: changes 1.7e-2,
+    5.8e-3, 1.2e-3 over N = 10, 20, 40, 80).  The step is not the cause (N = 20, dt = 1e-4 and
+    2.5e-5 agree to 1e-7).  The post-lock peak root moment converges at order 1 (the plastic latch
+    excites every mode; k = 1: +5.5e-2, +2.7e-2 against the reference at N = 20, 40; the
+    reference's own ladder is at p = 1.3), hence N = 40 from k = 1 on.  Large N is cheap at large
+    k: the chain's top frequency, which sets the step, is ~ N^2 / sqrt(k)."""
+    return 20 if k < 1.0 else 40 if k <= 3.0 else 60
+
+
 @dataclass(frozen=True)
 class MujocoEngine:
-    """The half model on MuJoCo: ``n`` elastic hinges (n + 1 segments), RK4 step ``dt`` (None:
-    min(1e-4, STABILITY / omega_max)), no lock-up by ``tau_max`` is NO_LOCKUP (None: the project's
-    convention, Case.tau_limit(TAU_LIMIT_FLOOR)), histories every ``dtau_out``."""
+    """The half model on MuJoCo: ``n`` elastic hinges (n + 1 segments; None: ``default_hinges(k)``),
+    times 2**``refinement``; RK4 step ``dt`` (None: min(1e-4, STABILITY / omega_max)), no lock-up
+    by ``tau_max`` is NO_LOCKUP (None: the project's convention, Case.tau_limit(TAU_LIMIT_FLOOR)),
+    histories every ``dtau_out``."""
 
-    n: int = 20
+    n: int | None = None
     dt: float | None = None
     tau_max: float | None = None
     dtau_out: float = 2e-3
     post_lock_periods: float | None = None
     wall_limit: float = 600.0
+    refinement: int = 0
 
     def __post_init__(self):
-        if isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 2:
+        if self.n is not None and (isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 2):
             raise ParameterError(f"n (elastic hinges of the mujoco chain) must be a whole number >= 2, got {self.n!r}")
+        if isinstance(self.refinement, bool) or not isinstance(self.refinement, int) or self.refinement < 0:
+            raise ParameterError(f"refinement must be a whole number >= 0, got {self.refinement!r}")
         if self.dt is not None:
             positive("dt", self.dt)
         if self.tau_max is not None:
@@ -456,16 +479,24 @@ class MujocoEngine:
         from .engines import _key
 
         options = {"n": self.n, "dt": self.dt, "tau_max": self.tau_max, "dtau_out": self.dtau_out,
-                   "post_lock_periods": self.post_lock_periods}
+                   "post_lock_periods": self.post_lock_periods, "refinement": self.refinement}
         return _key(self.name, options, self.version)
 
     def refined(self) -> "MujocoEngine":
-        """Twice the hinges; the step a quarter (the chain's top frequency grows as n^2)."""
-        return replace(self, n=2 * self.n, dt=None if self.dt is None else self.dt / 4)
+        """Twice the hinges (n, or the default's refinement); the step a quarter (the chain's top
+        frequency grows as n^2)."""
+        dt = None if self.dt is None else self.dt / 4
+        if self.n is not None:
+            return replace(self, n=2 * self.n, dt=dt)
+        return replace(self, refinement=self.refinement + 1, dt=dt)
+
+    def hinges(self, case: Case) -> int:
+        """N for ``case``: n, or default_hinges(k), times 2**refinement."""
+        return (default_hinges(case.k) if self.n is None else self.n) * 2 ** self.refinement
 
     def step(self, case: Case) -> float:
         """The RK4 step for ``case``: dt, or min(DT_MAX, STABILITY / omega_max)."""
-        omega_max = float(Chain.build(case, self.n, DT_MAX).frequencies()[-1])
+        omega_max = float(Chain.build(case, self.hinges(case), DT_MAX).frequencies()[-1])
         if self.dt is None:
             return min(DT_MAX, STABILITY / omega_max)
         if self.dt * omega_max > 2.8:
@@ -476,7 +507,7 @@ class MujocoEngine:
     def __call__(self, case: Case) -> Deployment:
         start = time.perf_counter()
         deadline = start + self.wall_limit
-        info = {"n": self.n, "integrator": "RK4"}
+        info = {"n": self.hinges(case), "integrator": "RK4"}
         with _captured_warnings() as said:
             try:
                 fields = self._run(case, info, deadline)
@@ -492,7 +523,7 @@ class MujocoEngine:
         tau_max = case.tau_limit(TAU_LIMIT_FLOOR) if self.tau_max is None else self.tau_max
         for halving in range(MAX_HALVINGS + 1):   # a chosen step that breaks the energy law is halved
             info["dt"], info["dt_halvings"] = dt, halving
-            ch = Chain.build(case, self.n, dt)
+            ch = Chain.build(case, self.hinges(case), dt)
             try:
                 hist, lock = deploy_phase(ch, tau_max, self.dtau_out, deadline)
                 break
@@ -511,7 +542,7 @@ class MujocoEngine:
         pl = None
         if self.post_lock_periods is not None:
             try:
-                pl = post_lock_phase(case, self.n, dt, ch, lock, self.post_lock_periods, deadline)
+                pl = post_lock_phase(case, ch.n, dt, ch, lock, self.post_lock_periods, deadline)
             except RunFailure as err:     # the deployment stands; what failed came after it
                 return {"status": Status.FAILED, "reason": f"post-lock-up: {err.reason}", "failure": err.failure,
                         **scalars, "histories": hist}

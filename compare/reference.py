@@ -28,7 +28,7 @@ import numpy as np
 
 from ..case import Case, ParameterError
 from ..provenance import stamp
-from ..result import QUANTITIES, Caveat, Concern, Deployment, Errors, Histories, Status
+from ..result import FRAGILE_MARGIN, QUANTITIES, Caveat, Concern, Deployment, Errors, Histories, Status
 
 INF = math.inf
 POST_LOCK_PERIODS = 1.5
@@ -110,6 +110,37 @@ def _order(a, b, c) -> float | None:
     return math.log2(abs(b - a) / abs(c - b))
 
 
+UNDAMPED_ROOT_RATE = (
+    "not a converged quantity of the reference without damping: a suddenly released root spring gives "
+    "every flexural mode of the undamped beam an O(1) share of the root rate (mode n ~ phi_n'(0)^2 / omega_n, "
+    "phi_n'(0)^2 ~ omega_n), so the modal series has no limit (docs/models.md); the reference's bars failed "
+    "to cover its error in 9 of 38 cases of bench/convergence_models.py, and its ladder here moves by up to 5")
+
+
+@dataclass(frozen=True)
+class NotConverged:
+    """A quantity the reference cannot give as a converged answer, and why (no engine is judged on it)."""
+
+    quantity: str
+    reason: str
+
+
+def not_converged(case: Case) -> tuple[NotConverged, ...]:
+    """The reference quantities of ``case`` that are not converged answers: theta_dot_lock at zeta = 0."""
+    return (NotConverged("theta_dot_lock", UNDAMPED_ROOT_RATE),) if case.zeta == 0 else ()
+
+
+@dataclass(frozen=True)
+class NearMiss:
+    """A local maximum of the reference's theta within FRAGILE_MARGIN below pi/2 before it crossed:
+    its time, gap pi/2 - theta, and the reference's w/L and v/L there."""
+
+    tau: float
+    margin: float
+    w: float
+    v: float
+
+
 @dataclass(frozen=True)
 class ReferenceCase:
     """One row of the reference table: the case, the converged answer and its error bars."""
@@ -136,6 +167,31 @@ class ReferenceCase:
 
     def value(self, q: str) -> float:
         return getattr(self, q)
+
+    @property
+    def not_converged(self) -> tuple[NotConverged, ...]:
+        return not_converged(self.case)
+
+    @property
+    def near_misses(self) -> tuple[NearMiss, ...]:
+        """The near misses of a fragile first passage: the one its warning recorded (from the full
+        history) and every other one in the stored history (the sampled maximum refined by a parabola
+        through it and its neighbours), in time order; () when the passage is not fragile."""
+        if not self.fragile or self.histories is None:
+            return ()
+        h = self.histories
+        th = np.asarray(h.theta)
+        found = [(w.tau, w.margin) for w in self.warnings
+                 if w.kind is Concern.FRAGILE_PASSAGE and math.isfinite(w.tau)]
+        for i in np.flatnonzero((th[1:-1] >= th[:-2]) & (th[1:-1] > th[2:])) + 1:
+            a, b, c = th[i - 1:i + 2]
+            x = 0.5 * (a - c) / (a - 2 * b + c)           # the parabola's vertex, in sample spacings
+            tau = float(np.interp(i + x, np.arange(len(h.tau)), h.tau))
+            gap = float(np.pi / 2 - (b - 0.25 * (a - c) * x))
+            if 0 < gap < FRAGILE_MARGIN and all(abs(tau - t) > h.tau[1] - h.tau[0] for t, _ in found):
+                found.append((tau, gap))
+        return tuple(NearMiss(t, m, float(np.interp(t, h.tau, h.w)), float(np.interp(t, h.tau, h.v)))
+                     for t, m in sorted(found))
 
 
 def _num(x) -> float:
