@@ -1,11 +1,13 @@
 """Convergence of the MuJoCo engine in its own discretisation: hinges N and RK4 step dt.
 
-    .venv/bin/python bench/convergence_mujoco.py [--quick]
+    .venv/bin/python bench/convergence_mujoco.py [--quick] [--case "k = 30"]
 
 For each case: tau_D, w_lock, M_R_peak (post-lock window of 2 periods) at N = 5, 10, 20, 40 (the
-default step), the observed order p = log2(|X_N - X_2N| / |X_2N - X_4N|), and the Exudyn model's
-answer with its error bar (models/accuracy.py) beside it; then dt = 1e-4, 5e-5, 2.5e-5 at N = 20.
-Prints the tables docs/mujoco.md quotes.
+large-k cases at N = 10, 20, 40, 80; the default step), the observed order
+p = log2(|X_N - X_2N| / |X_2N - X_4N|), the peak curvature at the root hinge over the deployment
+(q_1 N: where the chain is short of resolving the layer the root spring bends, it still grows
+with N), and the Exudyn model's answer with its error bar (models/accuracy.py) beside it; then
+dt = 1e-4, 5e-5, 2.5e-5 at N = 20.  Prints the tables docs/mujoco.md quotes.
 """
 from __future__ import annotations
 
@@ -15,12 +17,25 @@ import time
 
 from boomdeploy import Case
 from boomdeploy.compare import get_engine
-from boomdeploy.compare.mujoco_engine import MujocoEngine
+from boomdeploy.compare.mujoco_engine import Chain, MujocoEngine, _States
 
 CASES = {"free hub, k = 1, zeta = 0.05": Case(1.0, m_R=2.0, zeta=0.05),
          "fixed hub, k = 0.3, zeta = 0.02": Case(0.3, zeta=0.02),
-         "fixed hub, k = 10, m_T = 2, zeta = 0.02": Case(10.0, m_T=2.0, zeta=0.02)}
+         "fixed hub, k = 10, m_T = 2, zeta = 0.02": Case(10.0, m_T=2.0, zeta=0.02),
+         "fixed hub, k = 30, zeta = 0.02": Case(30.0, zeta=0.02)}
 PERIODS = 2.0
+
+
+def root_curvature(case: Case, n: int) -> float:
+    """max |q_1| N over the deployment (the root hinge's curvature), at the engine's default step."""
+    ch = Chain.build(case, n, MujocoEngine(n=n).step(case))
+    S = _States(ch)
+    state, i1, it, peak = S.get(), ch.qpos_index("q1"), ch.qpos_index("theta"), 0.0
+    while True:
+        states = S.roll(state, 500)
+        peak, state = max(peak, float(abs(states[:, S.qpos][:, i1]).max()) * n), states[-1]
+        if (states[:, S.qpos][:, it] >= math.pi / 2).any() or state[0] > 10:
+            return peak
 
 
 def scalars(r):
@@ -35,23 +50,25 @@ def order(a, b, c):
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="N up to 20 and one case")
+    ap.add_argument("--case", default="", help="only the cases whose label contains this")
     args = ap.parse_args()
-    ns = (5, 10, 20) if args.quick else (5, 10, 20, 40)
-    cases = dict(list(CASES.items())[:1]) if args.quick else CASES
+    cases = dict(list(CASES.items())[:1]) if args.quick else {k: c for k, c in CASES.items() if args.case in k}
     for label, case in cases.items():
+        ns = (5, 10, 20) if args.quick else (10, 20, 40, 80) if case.k > 3 else (5, 10, 20, 40)
         t = time.perf_counter()
         ref = get_engine("exudyn", post_lock_periods=PERIODS)(case)
         print(f"\n## {label}\n\nExudyn (models/accuracy.py, {ref.info.get('n_el')} elements): tau_D = {ref.tau_D:.6f} "
               f"+- {ref.errors.tau_D:.1e}, w_lock = {ref.w_lock:.6f} +- {ref.errors.w_lock:.1e}, M_R_peak = "
               f"{ref.post_lock.M_R_peak:.5f} +- {ref.errors.M_R_peak:.1e} ({time.perf_counter() - t:.1f} s)\n")
-        print("| N | dt | tau_D | w_lock | M_R_peak | tau_D - Exudyn | w_lock - Exudyn | seconds |")
-        print("|---|---|---|---|---|---|---|---|")
+        print("| N | dt | tau_D | w_lock | M_R_peak | tau_D - Exudyn | w_lock - Exudyn | root q_1 N | seconds |")
+        print("|---|---|---|---|---|---|---|---|---|")
         rows = {}
         for n in ns:
             r = MujocoEngine(n=n, post_lock_periods=PERIODS)(case)
             rows[n] = scalars(r)
             print(f"| {n} | {r.info['dt']:.2e} | {r.tau_D:.6f} | {r.w_lock:.6f} | {rows[n][2]:.5f} | "
-                  f"{r.tau_D - ref.tau_D:+.2e} | {r.w_lock - ref.w_lock:+.2e} | {r.info['wall_time_s']:.1f} |")
+                  f"{r.tau_D - ref.tau_D:+.2e} | {r.w_lock - ref.w_lock:+.2e} | {root_curvature(case, n):.2f} | "
+                  f"{r.info['wall_time_s']:.1f} |")
         for i in range(len(ns) - 2):
             a, b, c = (rows[n] for n in ns[i:i + 3])
             print(f"\nobserved order N = {ns[i]}, {ns[i + 1]}, {ns[i + 2]}: tau_D {order(a[0], b[0], c[0]):.2f}, "

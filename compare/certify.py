@@ -25,7 +25,9 @@ are marked and judged with FRAGILE_FACTOR times the allowance.  A fragile case a
 crossing at one of the reference's near misses (ReferenceCase.near_misses): the reference came
 within its margin of pi/2 there, so a model that differs from it by more than that margin in theta
 may cross there instead, as the reference's own ladder does (fixed-mT1-k10-z0: n_el = 32 and 128
-cross at 0.52, 64 at 0.31).  That is judged strictly, with the plain allowance (no FRAGILE_FACTOR):
+cross at 0.527 and 0.522, 64 at 0.316, its near miss) and as the MuJoCo chain does at
+free-mR2-mT0.5-k0.5-z0 (N = 10 and 80 cross at 1.656 and 1.652, by the reference's 1.653; N = 20
+and 40 at 1.4747 and 1.4749, by its near miss at 1.4744, 0.0065 rad below pi/2).  That is judged strictly, with the plain allowance (no FRAGILE_FACTOR):
 tau_D against the near miss's tau, w_lock and v_lock against the reference's histories there;
 theta_dot_lock and M_R_peak are not judged (at a near miss the reference's theta has a maximum and
 its post-lock answer belongs to its own later passage).  The report says which way each fragile case

@@ -10,7 +10,9 @@ MuJoCo's time *is* tau; lengths are over L, moments over EI/L):
   length l = L/N between, joined by N elastic hinges at s = (i - 1/2) l with stiffness EI/l.  The
   hinge angle q_i is the curvature times l, so the strain energy sum (EI/l) q_i^2 / 2 is the
   midpoint rule of int EI kappa^2 / 2 ds: the chain converges to the inextensible Euler-Bernoulli
-  beam (geometrically exact, large rotations) with error ~ 1/N^2.  Each segment is a uniform rod
+  beam (geometrically exact, large rotations) with error ~ 1/N^2 once N resolves the layer the
+  root spring bends at large k (default N by k: ``default_hinges``, with the measurements that
+  chose it; below that N the order looks like 1).  Each segment is a uniform rod
   (mass rho len, inertia rho len^3/12); the tip mass is a point at s = L;
 - the root hinge (axis -z, so a positive angle turns +y towards +x: the memo's theta) carries the
   preloaded spring-damper T = kbar (pi/2 - theta) - c theta_dot as MuJoCo's joint stiffness with
@@ -21,7 +23,8 @@ MuJoCo's time *is* tau; lengths are over L, moments over EI/L):
   dt omega_max <= STABILITY = 0.25; omega_max is the chain's top frequency linearised at rest, and
   the moving chain was found unstable at dt omega_max = 0.5 (N = 40) although RK4's linear limit is
   2.83).  The total energy (springs + kinetic) may only fall (the damper takes, the springs keep);
-  a growth of more than ENERGY_GROWTH halves the default step and runs again (at most
+  a growth of more than ENERGY_GROWTH, or MuJoCo's bad-acceleration reset inside the steps,
+  halves the default step and runs again (at most
   MAX_HALVINGS times; a step the caller chose is kept) and is otherwise FAILED, so an unstable
   step never passes as an answer.
 

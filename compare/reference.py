@@ -114,7 +114,8 @@ UNDAMPED_ROOT_RATE = (
     "not a converged quantity of the reference without damping: a suddenly released root spring gives "
     "every flexural mode of the undamped beam an O(1) share of the root rate (mode n ~ phi_n'(0)^2 / omega_n, "
     "phi_n'(0)^2 ~ omega_n), so the modal series has no limit (docs/models.md); the reference's bars failed "
-    "to cover its error in 9 of 38 cases of bench/convergence_models.py, and its ladder here moves by up to 5")
+    "to cover its error in 9 of 38 cases of bench/convergence_models.py, and in 8 of the table's 9 undamped "
+    "cases the two finest runs of its ladder differ by 19-52 % of it")
 
 
 @dataclass(frozen=True)

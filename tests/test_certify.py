@@ -111,3 +111,18 @@ def test_a_reduced_level_on_the_project_reference_table(tmp_path):
     assert {c.name for c in cert.cases if c.fragile} == {r.name for r in table if r.fragile}
     text = write_report(cert, tmp_path / "f4").read_text()
     assert all((f"| {r.name} * |" in text) == r.fragile for r in table)     # fragile rows marked
+
+
+def test_the_project_table_judges_what_the_reference_can_give():
+    """Two cheap rows of the project's reference table on the default MuJoCo engine: an undamped
+    case's theta_dot_lock is not judged (the reference cannot give it converged), and the fragile
+    free-hub case passes by crossing at the reference's near miss, judged with the plain allowance."""
+    cert = C.certify(get_engine("mujoco"), cases=["fixed-mT1-k3-z0", "free-mR2-mT0.5-k0.5-z0"], workers=2,
+                     convergence=0)
+    undamped, fragile = cert.cases
+    rate = next(ch for ch in undamped.checks if ch.quantity == "theta_dot_lock")
+    assert rate.passed is None and "not judged" in rate.note and undamped.passed, undamped.problems
+    assert fragile.passed and "near miss" in fragile.passage, fragile.problems
+    tau = next(ch for ch in fragile.checks if ch.quantity == "tau_D")
+    assert abs(tau.error) <= tau.allowed == pytest.approx(C.TOLERANCES["tau_D"].allowed(tau.reference, tau.bar))
+    assert tau.reference < cert.references[1].tau_D - 0.1          # the near miss, 0.18 before the crossing

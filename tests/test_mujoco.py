@@ -98,3 +98,29 @@ def test_engine_words_and_options():
     for word, name in (("mujoco:segments=3", "segments"), ("mujoco:n=1", "n "), ("mujoco:dt=-1", "dt")):
         with pytest.raises(ParameterError, match=name):
             get_engine(word)
+
+
+FOLDING = Case(10.0, zeta=0.02)      # the reference table's fixed-mT1-k10-z0.02: w_lock ~ 0.64, the boom folds
+
+
+def test_at_large_k_the_chain_converges_at_second_order_once_the_root_layer_is_resolved():
+    """At k = 10 the root spring's moment k pi/2 bends a layer at the root: from N = 20 on the tip
+    deflection converges at order ~2 (N = 20, 40, 60, unevenly spaced: p solves d1/d2), and the
+    default N (60 at k > 3) is within the reference's bars plus the certification's allowance."""
+    from boomdeploy.compare.certify import TOLERANCES
+    from boomdeploy.compare.mujoco_engine import default_hinges
+    from boomdeploy.compare.reference import load
+    from scipy.optimize import brentq
+
+    ns = (20, 40, 60)
+    runs = {n: MujocoEngine(n=n)(FOLDING) for n in ns}
+    w = [runs[n].w_lock for n in ns]
+    ratio = (w[1] - w[0]) / (w[2] - w[1])
+    p = brentq(lambda p: (40.0**-p - 20.0**-p) / (60.0**-p - 40.0**-p) - ratio, 0.2, 6.0)
+    assert 1.6 < p < 3.0
+    ref = next(r for r in load() if r.case == FOLDING)
+    assert default_hinges(FOLDING.k) == 60
+    for q in ("tau_D", "w_lock"):
+        allowed = TOLERANCES[q].allowed(getattr(ref, q), getattr(ref.errors, q))
+        assert abs(getattr(runs[60], q) - getattr(ref, q)) <= allowed
+    assert abs(runs[20].w_lock - ref.w_lock) > TOLERANCES["w_lock"].abs   # N = 20 is not enough there
