@@ -2,12 +2,13 @@
 
     .venv/bin/python bench/convergence_mujoco.py [--quick] [--case "k = 30"]
 
-For each case: tau_D, w_lock, M_R_peak (post-lock window of 2 periods) at N = 5, 10, 20, 40 (the
-large-k cases at N = 10, 20, 40, 80; the default step), the observed order
-p = log2(|X_N - X_2N| / |X_2N - X_4N|), the peak curvature at the root hinge over the deployment
-(q_1 N: where the chain is short of resolving the layer the root spring bends, it still grows
-with N), and the Exudyn model's answer with its error bar (models/accuracy.py) beside it; then
-dt = 1e-4, 5e-5, 2.5e-5 at N = 20.  Prints the tables docs/mujoco.md quotes.
+For each case: tau_D, w_lock, M_R_peak (post-lock window of 2 periods) at N = 5, 10, 20, 40
+(the cases with k > 3 at N = 10, 20, 40, 80 without the post-lock window; the default step), the
+observed order p = log2(|X_N - X_2N| / |X_2N - X_4N|), the chain's peak curvature over the
+deployment and where it is (max |q_i| N: where the chain is short of resolving the layer the root
+spring bends, it sits at the root hinge and still grows with N), and the Exudyn model's answer
+with its error bar (models/accuracy.py) beside it; then dt = 1e-4, 5e-5, 2.5e-5 at N = 20.
+Prints the tables docs/mujoco.md quotes.
 """
 from __future__ import annotations
 
@@ -24,18 +25,24 @@ CASES = {"free hub, k = 1, zeta = 0.05": Case(1.0, m_R=2.0, zeta=0.05),
          "fixed hub, k = 10, m_T = 2, zeta = 0.02": Case(10.0, m_T=2.0, zeta=0.02),
          "fixed hub, k = 30, zeta = 0.02": Case(30.0, zeta=0.02)}
 PERIODS = 2.0
+LARGE_K = 3.0      # above it: N up to 80 and no post-lock window (its periods are tens of tau long there)
 
 
-def root_curvature(case: Case, n: int) -> float:
-    """max |q_1| N over the deployment (the root hinge's curvature), at the engine's default step."""
+def peak_curvature(case: Case, n: int) -> tuple[float, float]:
+    """max |q_i| N over the hinges and the deployment (the chain's peak curvature), and the
+    hinge's place s_i = (i - 1/2) / N, at the engine's default step."""
     ch = Chain.build(case, n, MujocoEngine(n=n).step(case))
     S = _States(ch)
-    state, i1, it, peak = S.get(), ch.qpos_index("q1"), ch.qpos_index("theta"), 0.0
+    iq = [ch.qpos_index(f"q{j}") for j in range(1, n + 1)]
+    state, it, peak, where = S.get(), ch.qpos_index("theta"), 0.0, 0
     while True:
         states = S.roll(state, 500)
-        peak, state = max(peak, float(abs(states[:, S.qpos][:, i1]).max()) * n), states[-1]
+        q = abs(states[:, S.qpos][:, iq])
+        if q.max() * n > peak:
+            peak, where = float(q.max()) * n, int(q.max(axis=0).argmax())
+        state = states[-1]
         if (states[:, S.qpos][:, it] >= math.pi / 2).any() or state[0] > 10:
-            return peak
+            return peak, (where + 0.5) / n
 
 
 def scalars(r):
@@ -54,20 +61,23 @@ def main() -> None:
     args = ap.parse_args()
     cases = dict(list(CASES.items())[:1]) if args.quick else {k: c for k, c in CASES.items() if args.case in k}
     for label, case in cases.items():
-        ns = (5, 10, 20) if args.quick else (10, 20, 40, 80) if case.k > 3 else (5, 10, 20, 40)
+        large = case.k > LARGE_K
+        ns = (5, 10, 20) if args.quick else (10, 20, 40, 80) if large else (5, 10, 20, 40)
+        periods = None if large else PERIODS
         t = time.perf_counter()
-        ref = get_engine("exudyn", post_lock_periods=PERIODS)(case)
+        ref = get_engine("exudyn", post_lock_periods=periods)(case)
         print(f"\n## {label}\n\nExudyn (models/accuracy.py, {ref.info.get('n_el')} elements): tau_D = {ref.tau_D:.6f} "
               f"+- {ref.errors.tau_D:.1e}, w_lock = {ref.w_lock:.6f} +- {ref.errors.w_lock:.1e}, M_R_peak = "
-              f"{ref.post_lock.M_R_peak:.5f} +- {ref.errors.M_R_peak:.1e} ({time.perf_counter() - t:.1f} s)\n")
-        print("| N | dt | tau_D | w_lock | M_R_peak | tau_D - Exudyn | w_lock - Exudyn | root q_1 N | seconds |")
+              f"{scalars(ref)[2]:.5f} +- {ref.errors.M_R_peak:.1e} ({time.perf_counter() - t:.1f} s)\n")
+        print("| N | dt | tau_D | w_lock | M_R_peak | tau_D - Exudyn | w_lock - Exudyn | peak q_i N at s | seconds |")
         print("|---|---|---|---|---|---|---|---|---|")
         rows = {}
         for n in ns:
-            r = MujocoEngine(n=n, post_lock_periods=PERIODS)(case)
+            r = MujocoEngine(n=n, post_lock_periods=periods)(case)
             rows[n] = scalars(r)
+            kappa, s_peak = peak_curvature(case, n)
             print(f"| {n} | {r.info['dt']:.2e} | {r.tau_D:.6f} | {r.w_lock:.6f} | {rows[n][2]:.5f} | "
-                  f"{r.tau_D - ref.tau_D:+.2e} | {r.w_lock - ref.w_lock:+.2e} | {root_curvature(case, n):.2f} | "
+                  f"{r.tau_D - ref.tau_D:+.2e} | {r.w_lock - ref.w_lock:+.2e} | {kappa:.2f} at {s_peak:.3f} | "
                   f"{r.info['wall_time_s']:.1f} |")
         for i in range(len(ns) - 2):
             a, b, c = (rows[n] for n in ns[i:i + 3])
@@ -77,7 +87,7 @@ def main() -> None:
             continue
         print("\n| N = 20, dt | tau_D | w_lock | M_R_peak | seconds |\n|---|---|---|---|---|")
         for dt in (1e-4, 5e-5, 2.5e-5):
-            r = MujocoEngine(n=20, dt=dt, post_lock_periods=PERIODS)(case)
+            r = MujocoEngine(n=20, dt=dt, post_lock_periods=periods)(case)
             s = scalars(r)
             print(f"| {dt:.1e} | {s[0]:.9f} | {s[1]:.9f} | {s[2]:.6f} | {r.info['wall_time_s']:.1f} |")
 

@@ -415,8 +415,8 @@ def default_hinges(k: float) -> int:
 
     Measured on the reference table (docs/mujoco.md, bench/convergence_mujoco.py).  At large k the
     root spring's moment, k pi/2 at release, bends the boom in a layer at the root that N = 20 does
-    not resolve: the root hinge carries the largest angle, and its peak curvature still grows with
-    N (5.3, 5.9, 6.6 at k = 10 for N = 10, 20, 40; 7.9, 9.9, 14.9 at k = 30), so N = 10-20 is
+    not resolve: the chain's peak curvature sits at the root hinge and still grows with N (5.9, 6.6
+    at k = 10 for N = 20, 40; 7.9, 9.9, 14.9 at k = 30 for N = 10, 20, 40), so N = 10-20 is
     before the asymptotic range and the order looks like 1; from N = 20-40 on it is 2 (k = 10,
     m_T = 2: tau_D off by -5.2e-3, -1.3e-3, -2.6e-4 at N = 20, 40, 60; k = 30: changes 1.7e-2,
     5.8e-3, 1.2e-3 over N = 10, 20, 40, 80).  The step is not the cause (N = 20, dt = 1e-4 and
