@@ -28,10 +28,10 @@ PERIODS = 2.0
 LARGE_K = 3.0      # above it: N up to 80 and no post-lock window (its periods are tens of tau long there)
 
 
-def peak_curvature(case: Case, n: int) -> tuple[float, float]:
+def peak_curvature(case: Case, n: int, dt: float) -> tuple[float, float]:
     """max |q_i| N over the hinges and the deployment (the chain's peak curvature), and the
-    hinge's place s_i = (i - 1/2) / N, at the engine's default step."""
-    ch = Chain.build(case, n, MujocoEngine(n=n).step(case))
+    hinge's place s_i = (i - 1/2) / N, at step ``dt`` (the one the engine ran with)."""
+    ch = Chain.build(case, n, dt)
     S = _States(ch)
     iq = [ch.qpos_index(f"q{j}") for j in range(1, n + 1)]
     state, it, peak, where = S.get(), ch.qpos_index("theta"), 0.0, 0
@@ -41,6 +41,8 @@ def peak_curvature(case: Case, n: int) -> tuple[float, float]:
         if q.max() * n > peak:
             peak, where = float(q.max()) * n, int(q.max(axis=0).argmax())
         state = states[-1]
+        if ch.warnings():
+            raise RuntimeError(f"MuJoCo warned {ch.warnings()} at N = {n}, dt = {dt:g}")
         if (states[:, S.qpos][:, it] >= math.pi / 2).any() or state[0] > 10:
             return peak, (where + 0.5) / n
 
@@ -75,7 +77,7 @@ def main() -> None:
         for n in ns:
             r = MujocoEngine(n=n, post_lock_periods=periods)(case)
             rows[n] = scalars(r)
-            kappa, s_peak = peak_curvature(case, n)
+            kappa, s_peak = peak_curvature(case, n, r.info["dt"])
             print(f"| {n} | {r.info['dt']:.2e} | {r.tau_D:.6f} | {r.w_lock:.6f} | {rows[n][2]:.5f} | "
                   f"{r.tau_D - ref.tau_D:+.2e} | {r.w_lock - ref.w_lock:+.2e} | {kappa:.2f} at {s_peak:.3f} | "
                   f"{r.info['wall_time_s']:.1f} |")
