@@ -60,9 +60,9 @@ def _curvature(X, e, xi, h):
     tests/test_scenario.py) and |r'| of element e at points xi (samples x points)."""
     P = np.stack([X[:, e, :2], h * X[:, e, 2:], X[:, e + 1, :2], h * X[:, e + 1, 2:]], axis=1)   # N x 4 x 2
     d1, d2 = _hermite(np.atleast_1d(xi), h)
-    r1, r2 = np.einsum("sp,nsc->npc", d1, P), np.einsum("sp,nsc->npc", d2, P)
-    n1 = np.hypot(r1[..., 0], r1[..., 1])
-    return (r1[..., 0] * r2[..., 1] - r1[..., 1] * r2[..., 0]) / n1**2, n1
+    r1, r2 = np.tensordot(P, d1, axes=(1, 0)), np.tensordot(P, d2, axes=(1, 0))   # N x (x, y) x points
+    n1 = np.hypot(r1[:, 0], r1[:, 1])
+    return (r1[:, 0] * r2[:, 1] - r1[:, 1] * r2[:, 0]) / n1**2, n1
 
 
 def strain_energy(b: A.BoomItems, X) -> np.ndarray:
@@ -72,10 +72,11 @@ def strain_energy(b: A.BoomItems, X) -> np.ndarray:
     h = b.boom.length / b.boom.n_el
     EA, EI = A.axial_stiffness(b.boom), b.boom.EI
     U = np.zeros(len(X))
+    xi = np.concatenate([_GAUSS_AXIAL[0], _GAUSS_BENDING[0]])   # both rules in one evaluation
+    a = len(_GAUSS_AXIAL[0])
     for e in range(b.boom.n_el):
-        for (xi, wts), part in ((_GAUSS_AXIAL, "axial"), (_GAUSS_BENDING, "bending")):
-            kappa, n1 = _curvature(X, e, xi, h)
-            U += h * ((0.5 * EI * kappa**2 if part == "bending" else 0.5 * EA * (n1 - 1) ** 2) @ wts)
+        kappa, n1 = _curvature(X, e, xi, h)
+        U += h * ((0.5 * EA * (n1[:, :a] - 1) ** 2) @ _GAUSS_AXIAL[1] + (0.5 * EI * kappa[:, a:] ** 2) @ _GAUSS_BENDING[1])
     return U
 
 
