@@ -37,7 +37,7 @@ from ..reduced.levels import MEMO as LEVELS5    # the memo's approximation level
 from .engines import ExudynEngine, ReducedEngine, safe_run
 from .files import atomic_write, write_table
 from .progress import Progress
-from .sweep import Point, _kill_workers, _worker_init, sweep
+from .sweep import Point, _kill_workers, start_pool, sweep
 from . import figures, manifest, reference
 
 INF = math.inf
@@ -102,7 +102,7 @@ class Run:
         or a library once in the run, not once a sweep (the threshold map's bisection rounds are
         ~50 sweeps)."""
         if self._pool is None and self.n_workers > 1:
-            self._pool = ProcessPoolExecutor(self.n_workers, initializer=_worker_init, initargs=(os.getpid(),))
+            self._pool = start_pool(self.n_workers)
         return self._pool
 
     def __enter__(self):

@@ -88,6 +88,30 @@ def _worker_init(parent: int) -> None:
         os._exit(1)
 
 
+def start_pool(workers: int) -> ProcessPoolExecutor:
+    """A process pool (workers: ``_worker_init``) whose workers are started now, with SIGINT
+    blocked while they are forked.  A Ctrl-C that lands inside os.fork is raised in the fork
+    handlers, where Python only prints "Exception ignored in: _releaseLock", and the sweep went on
+    to its end with exit 0 (seen when the first point ran in the parent and the pool started just
+    after it).  Blocked, it waits; if it came, the workers are killed and KeyboardInterrupt raised."""
+    block = threading.current_thread() is threading.main_thread() and hasattr(signal, "pthread_sigmask")
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT}) if block else None
+    interrupted = False
+    try:
+        pool = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),))
+        pool.submit(int).result()     # the first task starts the workers (all of them, with fork)
+    finally:
+        if block:
+            if signal.SIGINT in signal.sigpending():
+                signal.sigwait({signal.SIGINT})   # taken here, raised below once the workers are gone
+                interrupted = True
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+    if interrupted:
+        _kill_workers(pool)
+        raise KeyboardInterrupt
+    return pool
+
+
 def _kill_workers(pool: ProcessPoolExecutor) -> None:
     """End a pool at once: kill its workers (shutdown would wait for their chunks; Python 3.14
     has ProcessPoolExecutor.kill_workers for this), then drop the queued chunks."""
@@ -186,7 +210,7 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
             # cold process) instead of each loading them again, in every sweep
             record(_run_chunk(chunks[0][:1], cache))
             chunks[0] = chunks[0][1:]
-            own = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(os.getpid(),))
+            own = start_pool(workers)
             try:
                 for fut in as_completed([own.submit(_run_chunk, c, cache) for c in chunks if c]):
                     record(fut.result())
