@@ -18,6 +18,7 @@ import warnings
 from boomdeploy import Case
 from boomdeploy.compare import sweep
 from boomdeploy.compare.engines import ExudynEngine
+from boomdeploy.compare.reference import observed_order
 from boomdeploy.models.accuracy import SAFETY, start
 
 warnings.simplefilter("ignore", DeprecationWarning)
@@ -36,8 +37,9 @@ def ladder(case):
     return [L1.coarser(), L1, L1.finer(), L1.finer().finer()]
 
 
-def order(a, b, c):
-    return math.log2(abs(b - a) / abs(c - b)) if None not in (a, b, c) and a != b and b != c else math.nan
+def order(a, b, c) -> float:
+    p = observed_order(a, b, c)
+    return math.nan if p is None else p
 
 
 def main(cases, workers):

@@ -201,6 +201,13 @@ class Deployment:
         """A failure that may not recur on the same input (not cached by sweeps)."""
         return self.failure is not None and self.failure.transient
 
+    def value(self, q: str) -> float:
+        """Scalar ``q`` of QUANTITIES: M_R_peak from the post-lock phase (nan without one), the
+        others the fields of that name."""
+        if q == "M_R_peak":
+            return self.post_lock.M_R_peak if self.post_lock is not None else math.nan
+        return getattr(self, q)
+
     def summary(self) -> dict:
         """Scalars of the result with the case, the engine and the versions that made them."""
         from . import provenance

@@ -192,12 +192,6 @@ def run_all(tasks: list[tuple[object, Case]], workers: int = 1) -> list[tuple[De
         return list(pool.map(_timed, *zip(*tasks)))
 
 
-def _value(result: Deployment, q: str) -> float:
-    if q == "M_R_peak":
-        return result.post_lock.M_R_peak if result.post_lock is not None else math.nan
-    return getattr(result, q)
-
-
 def reference_result(ref) -> Deployment:
     """A reference case as a Deployment (for the matched-history errors)."""
     return Deployment(ref.case, "reference", ref.status, "reference table", tau_D=ref.tau_D, w_lock=ref.w_lock,
@@ -215,7 +209,7 @@ def _checks(ref, result: Deployment, factor: float, at=None) -> tuple[list[Check
     problems: list[str] = []
     for q in QUANTITIES:
         r = refs[q] if at is not None and q in refs else getattr(ref, q)
-        bar, x = getattr(ref.errors, q), _value(result, q)
+        bar, x = getattr(ref.errors, q), result.value(q)
         if not math.isfinite(r):
             continue
         allowed = TOLERANCES[q].allowed(r, bar, factor)
@@ -310,7 +304,7 @@ def certify(engine, *, reference=None, cases: list[str] | None = None, workers: 
         finer = engine.refined()
         say(f"convergence: {len(picks)} cases on {finer.key}")
         fine = run_all([(with_post_lock(finer, refs[i].post_lock_periods), refs[i].case) for i in picks], workers)
-        conv = tuple(Convergence(refs[i].name, finer.key, {q: abs(_value(runs[i][0], q) - _value(f, q))
+        conv = tuple(Convergence(refs[i].name, finer.key, {q: abs(runs[i][0].value(q) - f.value(q))
                                                           for q in QUANTITIES}, s, f.status)
                      for i, (f, s) in zip(picks, fine))
     return Certificate(describe(engine), reports, conv, time.perf_counter() - start, where,

@@ -93,17 +93,17 @@ class ReferenceEngine:
         if not all(r.locked for r in runs[1:]):
             return replace(ref, info=info)
         e = errors(runs[2], runs[1], ladder[2])
-        orders = {q: _order(*(rung[q] for rung in rungs)) for q in QUANTITIES}
+        orders = {q: observed_order(*(rung[q] for rung in rungs)) for q in QUANTITIES}
         info["observed_order"] = orders
         return replace(ref, errors=e, info=info)
 
 
 def _value(r: Deployment, q: str) -> float | None:
-    x = (r.post_lock.M_R_peak if r.post_lock is not None else math.nan) if q == "M_R_peak" else getattr(r, q)
+    x = r.value(q)
     return float(x) if math.isfinite(x) else None
 
 
-def _order(a, b, c) -> float | None:
+def observed_order(a, b, c) -> float | None:
     """log2(|b - a| / |c - b|): the observed order of three runs each halving h (None if undefined)."""
     if None in (a, b, c) or b == a or c == b:
         return None

@@ -94,11 +94,8 @@ def errors(fine: Deployment, coarse: Deployment, d: Discretisation) -> Errors:
     def diff(a, b):
         return SAFETY * abs(a - b) if math.isfinite(a) and math.isfinite(b) else math.nan
 
-    def peak(r):
-        return r.post_lock.M_R_peak if r.post_lock is not None else math.nan
-
-    values = {q: diff(getattr(fine, q), getattr(coarse, q)) for q in QUANTITIES if q != "M_R_peak"}
-    return Errors(**values, M_R_peak=diff(peak(fine), peak(coarse)),
+    values = {q: diff(fine.value(q), coarse.value(q)) for q in QUANTITIES}
+    return Errors(**values,
                   method=f"{SAFETY:g} |({d}) - ({d.coarser()})|: answer at the first, companion at the second")
 
 

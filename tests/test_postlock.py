@@ -256,3 +256,15 @@ def test_post_lock_result_window_and_peak():
     # brute force on a very fine grid never beats the plain sum's peak
     t = np.linspace(st.tau_D, st.tau_D + r.window, 200001)
     assert np.abs(resp.root_moment(t)).max() <= plain * (1 + 1e-12)
+
+
+def test_a_results_value_reads_the_peak_moment_from_its_post_lock_phase():
+    """Deployment.value(q): the scalar fields by name, M_R_peak from the post-lock phase (nan when
+    the run had none), as the reference table, certification and error bars read them."""
+    from boomdeploy.reduced.run import deploy as reduced_deploy
+
+    case = Case(1.0, zeta=0.02)
+    r = reduced_deploy(case, "f4", post_lock_periods=1.0)
+    assert r.value("tau_D") == r.tau_D and r.value("w_lock") == r.w_lock
+    assert r.value("M_R_peak") == r.post_lock.M_R_peak > 0
+    assert math.isnan(reduced_deploy(case, "f4").value("M_R_peak"))
