@@ -45,6 +45,16 @@ def default_modes(k: float) -> int:
     return 2 if k <= 0.3 else 4 if k <= 2.0 else 8 if k <= 10.0 else 16
 
 
+POST_LOCK_MODES = 8
+"""The fewest modes when the post-lock phase is asked for: the peak root moment after the latch
+converges more slowly in N than tau_D.  Measured against the reference table (M_R_peak, its bar):
+fixed hub k = 0.1, zeta = 0.02: 0.9749, 1.0263, 1.0254, 1.0306 at N = 2, 4, 8, 16 against
+1.0269 +- 0.0061; k = 0.3: 1.6819, 1.7869, 1.8349, 1.8339 against 1.8349 +- 0.0105; k = 1,
+zeta = 0: 3.3211, 4.2298, 5.4238, 5.6936 against 5.341 +- 0.25; free hub k = 1: 2.8512, 2.9873,
+3.0039, 3.0313 against 3.0347 +- 0.083.  N = 8 is inside the certification allowance in all six
+cases tried; N = 16 costs 2-4 s a case (the latched boom's top mode sets the step), N = 8 0.2-0.3 s."""
+
+
 TOLERANCES = Tolerances(rtol=1e-5, atol=1e-7)
 """Integration tolerances of this level, set by the truncation in N they must not hide.  Against
 rtol 1e-11 (docs/ritz.md): damped (zeta = 0.02, the default N, k = 0.01 .. 100, both hubs) tau_D
@@ -70,7 +80,8 @@ def deploy(case: Case, modes: int | None = None, *, post_lock_periods: float | N
     periods of the locked N-mode boom's first flexible mode.  ``n_quad``: Gauss points along the
     boom (default ritz_equations.n_quad(N))."""
     model = name(modes)
-    N = default_modes(case.k) if modes is None else modes
+    N = modes if modes is not None else default_modes(case.k) if post_lock_periods is None else \
+        max(default_modes(case.k), POST_LOCK_MODES)
     if post_lock_periods is not None:
         check_periods("post_lock_periods", post_lock_periods)
     b = R.basis(case.m_T, N, n_quad)

@@ -228,3 +228,19 @@ def test_cli_runs_the_ritz_level(capsys):
         with pytest.raises(SystemExit) as e:
             raise SystemExit(main(["run", *args, "--k", "1"]))
         assert e.value.code == 2 and "--modes" in capsys.readouterr().err
+
+
+def test_post_lock_default_modes_give_the_references_peak_moment():
+    """With the post-lock phase asked for, the default N is at least POST_LOCK_MODES: at k = 0.1
+    N = 2 (the deployment's default) gave M_R_peak 0.975 against the full model's 1.027 +- 0.006,
+    outside certification's allowance; the default now lands inside it."""
+    from boomdeploy.compare.certify import TOLERANCES
+    from boomdeploy.compare.reference import load
+    from boomdeploy.reduced import ritz as RZ
+
+    ref = {r.name: r for r in load()}["fixed-mT1-k0.1-z0.02"]
+    d = deploy(ref.case, "ritz", post_lock_periods=ref.post_lock_periods)
+    assert d.info["modes"] == max(RZ.default_modes(ref.case.k), RZ.POST_LOCK_MODES)
+    allowed = TOLERANCES["M_R_peak"].allowed(ref.M_R_peak, ref.errors.M_R_peak)
+    assert abs(d.value("M_R_peak") - ref.M_R_peak) <= allowed
+    assert deploy(ref.case, "ritz").info["modes"] == RZ.default_modes(ref.case.k)
