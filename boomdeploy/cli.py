@@ -12,7 +12,9 @@ import math
 import os
 import signal
 import sys
+import threading
 import warnings
+from contextlib import contextmanager
 
 from .case import Case, ParameterError
 
@@ -187,12 +189,31 @@ def _run(args) -> int:
                 engine = as_engine(engine, **changes)
         except ParameterError as exc:
             raise ParameterError(f"argument --model: {exc}") from None
-    summary = {**safe_run(engine, case).summary(), "engine": _describe(engine)}
+    with _ctrl_c_ends_a_compiled_solve(engine):
+        summary = {**safe_run(engine, case).summary(), "engine": _describe(engine)}
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
         print(format_table(summary))
     return EXIT[summary["status"]]
+
+
+@contextmanager
+def _ctrl_c_ends_a_compiled_solve(engine):
+    """A reduced level solves inside numba's compiled loop, which never returns to Python, so a
+    KeyboardInterrupt would wait for the end of the solve (seconds to minutes).  ``run`` writes
+    nothing before the answer, so there Ctrl-C may end the process at once: SIGINT's default
+    action (the shell reports status 130)."""
+    from .compare.engines import ReducedEngine
+
+    if not isinstance(engine, ReducedEngine) or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    before = signal.signal(signal.SIGINT, signal.SIG_DFL)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, before)
 
 
 def _simulate(args) -> int:

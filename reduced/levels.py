@@ -80,6 +80,12 @@ def level(name: str) -> Level:
         raise ParameterError(f"model must be one of {', '.join(NAMES)}; got {name!r}") from None
 
 
+MAX_MODES = 32
+"""The most modes the ritz level takes: measured by a new user at k = 1, zeta = 0, one solve took
+41.8 s at N = 32 and over 200 s at N = 48 and 64, inside compiled code that does not return to
+Python (a KeyboardInterrupt waits for its end; `boomdeploy run` lets Ctrl-C end the process)."""
+
+
 def check_modes(name: str, modes) -> int | None:
     """The ritz level's N: None (its default) or an integer >= 1, on that level only."""
     if modes is None:
@@ -88,4 +94,8 @@ def check_modes(name: str, modes) -> int | None:
         raise ParameterError(f"modes applies to the ritz level only, not to {name!r}")
     if isinstance(modes, bool) or not isinstance(modes, int) or modes < 1:
         raise ParameterError(f"modes must be an integer >= 1, got {modes!r}")
+    if modes > MAX_MODES:
+        raise ParameterError(f"modes must be at most {MAX_MODES}, got {modes}: the compiled solve's step follows "
+                             "the top mode (~N^2 / sqrt(k)), so N = 32 takes ~40 s at k = 1 and N = 48 over 200 s, "
+                             "inside compiled code; the level converges by N = 16 (docs/ritz.md)")
     return modes

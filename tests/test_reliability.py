@@ -130,6 +130,18 @@ def test_ctrl_c_on_a_pool_sweep_ends_at_once_and_keeps_the_finished_points(tmp_p
     wait_for(lambda: not group(p), timeout=5, what="the workers to end")
 
 
+def test_ctrl_c_ends_a_compiled_reduced_solve_at_once():
+    """`run --model ritz` with many modes spends its time in numba's compiled loop, which never
+    returns to Python: a KeyboardInterrupt waited for the solve's end (a new user's --modes 100 ran
+    on after two Ctrl-C).  run writes nothing before the answer, so SIGINT's default action ends
+    it (the shell's status 130)."""
+    p = start("run", "--model", "ritz", "--modes", "32", "--k", "1", "--json")
+    time.sleep(3.0)
+    code, seconds, err = interrupt(p)
+    assert code in (130, -signal.SIGINT) and seconds < 2.0, (code, seconds, err)
+    assert "Traceback" not in err
+
+
 def test_a_second_ctrl_c_ends_at_once(tmp_path):
     p = start("sweep", "--models", SLOW_POINT, "--logspace", "0.5", "5", "4", "--workers", "2",
               "--cache", str(tmp_path / "c"), "--out", str(tmp_path / "p.csv"), "--no-progress")
