@@ -98,16 +98,24 @@ class RunFailure(Exception):
         self.failure, self.reason, self.histories = failure, reason, histories
 
 
-def check_lock_rate(theta_dot: float, resolution: float) -> None:
-    """Raise RunFailure when a crossing of pi/2 at rate theta_dot is no lock-up instant.
+def check_lock_rate(theta_dot: float, resolution: float, angle: str = "pi/2") -> None:
+    """Raise RunFailure when a crossing of the lock angle (``angle``, as the message names it) at
+    rate theta_dot is no lock-up instant.
 
     With heavy damping (zeta -> 1) theta creeps to pi/2 and overshoots it by ~exp(-zeta tau); once
     the rate at the crossing is below what the engine resolves (``resolution``, e.g. 1e3 times an
-    integrator's absolute tolerance), the crossing time is set by round-off, not by the physics."""
+    integrator's absolute tolerance), the crossing time is set by round-off, not by the physics.
+    A negative rate at a located crossing means the motion changed sign within one step: the
+    step does not resolve it (a run that diverges, or a step too large; seen with a stiff state
+    feedback in a drive law)."""
+    if theta_dot < 0:
+        raise RunFailure(Failure.LOCKUP_LOST, f"theta crossed {angle} moving backwards (theta' = {theta_dot:.3g}): "
+                         "the motion changes within one step, so the step does not resolve it (a diverging run "
+                         "or a step too large)")
     if theta_dot < resolution:
-        raise RunFailure(Failure.UNDETERMINED_LOCK, f"theta reached pi/2 at theta' = {theta_dot:.3g} < {resolution:g}, the engine's "
-                        "resolution: it creeps to pi/2 and the crossing time is set by round-off "
-                        "(lock-up instant undetermined)")
+        raise RunFailure(Failure.UNDETERMINED_LOCK, f"theta reached {angle} at theta' = {theta_dot:.3g} < {resolution:g}, "
+                         f"the engine's resolution: it creeps to {angle} and the crossing time is set by round-off "
+                         "(lock-up instant undetermined)")
 
 
 @dataclass(frozen=True, eq=False)

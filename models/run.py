@@ -578,7 +578,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
             info.setdefault("lockup_residual", theta - b.boom.lock_angle)
             info.setdefault("lockup_last_step", h_star)
             try:
-                check_lock_rate(theta_dot, _LOCK_RESOLUTION)
+                check_lock_rate(theta_dot, _LOCK_RESOLUTION, f"boom {b.index}'s lock angle {b.boom.lock_angle:.6g}")
             except RunFailure as err:
                 raise _partial(err, stages, lockups, info, None, t, frozenset(locked)) from None
         if on_step is not None and on_step(model.mbs, t_lock) is False:   # the located state is current
