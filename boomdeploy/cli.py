@@ -226,8 +226,13 @@ def _simulate(args) -> int:
         check_folder("--out", args.out)
     from .models.outputs import simulate_scenario   # Exudyn only once the command runs
 
+    from . import provenance
+    from .scenario import to_dict
+
     result = simulate_scenario(sc)
-    summary = result.summary(args.nondimensional)
+    # what made it: the scenario itself (its TOML table, so a lost or edited file does not lose
+    # it) and the versions, in the printed JSON and in both files
+    summary = {**result.summary(args.nondimensional), "parameters": to_dict(sc), "provenance": provenance.stamp()}
     if args.out:
         _write_scenario_result(result, summary, args)
     if args.json:
@@ -245,22 +250,23 @@ def _simulate(args) -> int:
 
 
 def _write_scenario_result(result, summary, args) -> None:
-    """FILE.csv (histories, a provenance line first) and FILE.json (summary and provenance) in --out."""
+    """FILE.csv (histories after two comment lines: provenance, the scenario's parameters) and
+    FILE.json (the summary, which carries both) in --out."""
     import csv
     import io
 
-    from . import provenance
     from .compare.files import atomic_write
 
     base = os.path.join(args.out, os.path.splitext(os.path.basename(args.file))[0])
     cols = result.columns(args.nondimensional)
     text = io.StringIO()
-    text.write(f"# boomdeploy simulate {os.path.basename(args.file)}: {json.dumps(provenance.stamp())}\n")
+    text.write(f"# boomdeploy simulate {os.path.basename(args.file)}: {json.dumps(summary['provenance'])}\n")
+    text.write(f"# parameters: {json.dumps(summary['parameters'])}\n")
     w = csv.writer(text)
     w.writerow(cols)
     w.writerows(zip(*(c.tolist() for c in cols.values())))
     atomic_write(base + ".csv", text.getvalue())
-    atomic_write(base + ".json", json.dumps({**summary, "provenance": provenance.stamp()}, indent=2))
+    atomic_write(base + ".json", json.dumps(summary, indent=2))
 
 def _describe(engine) -> dict:
     from .compare.plugins import describe

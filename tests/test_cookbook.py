@@ -39,13 +39,18 @@ def test_unequal_booms_lock_apart_and_the_hub_recoils(capsys, tmp_path):
     (short, t_short), (long_, t_long) = [(x["boom"], x["t"]) for x in d["lockups"]]
     assert (short, long_) == (1, 0) and t_long - t_short > 0.3
     assert abs(d["outputs"]["hub_angle"]["final"]) > 0.1
-    # the files: histories with their provenance line, the summary with its provenance
+    # the files: histories after their provenance and parameters lines, the summary with both;
+    # the parameters rebuild the scenario that was run, so a lost or edited TOML loses nothing
     lines = (tmp_path / "unequal_booms.csv").read_text().splitlines()
     assert lines[0].startswith("# boomdeploy simulate unequal_booms.toml") and '"source"' in lines[0]
-    header = lines[1].split(",")
+    assert lines[1].startswith("# parameters: ")
+    run = S.read(EXAMPLES / "unequal_booms.toml")
+    assert S.from_dict(json.loads(lines[1][len("# parameters: "):])) == run
+    header = lines[2].split(",")
     assert header[:2] == ["t", "stage"] and "theta[1]" in header and "M_latch[0]" in header
     saved = json.loads((tmp_path / "unequal_booms.json").read_text())
     assert saved["lockups"] == d["lockups"] and saved["provenance"]["exudyn"]
+    assert S.from_dict(saved["parameters"]) == run and d["provenance"] == saved["provenance"]
 
 
 def test_constant_torque_drive_with_a_damped_latch_in_si():
