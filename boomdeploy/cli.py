@@ -410,8 +410,9 @@ def _sweep(args) -> int:
         raise OSError(err.errno, f"{err.strerror} (every point is in the cache {args.cache}: "
                                  "the same command writes the table without computing)") from None
     repeated = f", {result.repeated} repeated" if result.repeated else ""
+    kinds = {s: sum(r["status"] == s for r in result.failures) for s in ("failed", "no-lockup")}
     print(f"{len(result.rows)} points ({result.computed} computed, {result.cached} from the cache{repeated}), "
-          f"{len(result.failures)} without lock-up: {out}, {failures}")
+          f"{kinds['failed']} failed, {kinds['no-lockup']} without lock-up: {out}, {failures}")
     return 0
 
 
@@ -426,6 +427,9 @@ def _certify(args) -> int:
         engine = get_engine(args.engine)
     except ParameterError as exc:
         raise ParameterError(f"argument SPEC: {exc}") from None
+    from .compare.files import check_folder
+
+    check_folder("--out", args.out)     # before the runs, not after them
     if not args.no_plots:
         import matplotlib
 
