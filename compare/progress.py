@@ -9,7 +9,8 @@
 A sweep given a Progress adds its points to the current stage (compare.sweep), so ``reproduce``,
 which runs many sweeps, shows one labelled line per stage instead of one bar per sweep.  The line
 says which stage runs, how many of its points are done of all, the time spent and the time left
-(from the rate of the points computed so far in the stage; cached points cost nothing).
+(from the rate of the points computed so far in the stage after its first, whose wait holds the
+start-up; cached points cost nothing).
 
 On a terminal the line is redrawn in place; elsewhere (a log file, CI, a notebook) plain lines
 are written: one when a stage ends and at most one every ``interval`` seconds while it runs.
@@ -45,6 +46,7 @@ class Progress:
     _done: int = field(default=0, init=False)
     _computed: int = field(default=0, init=False)
     _t0: float = field(default=0.0, init=False)
+    _t_first: float = field(default=0.0, init=False)   # when the stage's first computed point came
     _shown: float = field(default=0.0, init=False)
 
     @property
@@ -71,6 +73,8 @@ class Progress:
 
     def update(self, n: int = 1) -> None:
         """``n`` more points of the current stage computed."""
+        if self._computed == 0:
+            self._t_first = time.monotonic()
         self._done += n
         self._computed += n
         self._show(final=False, force=False)
@@ -96,7 +100,10 @@ class Progress:
         if not self._total:
             return text
         left = self._total - self._done
-        eta = f", ~{_duration(elapsed / self._computed * left)} left" if self._computed and left else ""
+        # the rate after the first point: the wait for it holds the start-up (imports, compiled
+        # code, the pool), which a new user saw turn a 38 s run into "~16 min 47 s left"
+        since = time.monotonic() - self._t_first
+        eta = f", ~{_duration(since / (self._computed - 1) * left)} left" if self._computed > 1 and left else ""
         return f"{text}: {self._done}/{self._total} runs, {_duration(elapsed)}{eta}"
 
     def _show(self, final: bool, force: bool, stopped: bool = False) -> None:

@@ -24,13 +24,15 @@ def test_plain_lines_off_a_terminal():
     p.stage("first")
     p.expect(4, cached=1)
     p.update(1)
-    p.update(2)
+    p.update(1)
+    p.update(1)
     p.stage("second")          # no points: a line when it ends only
     p.finish()
     lines = out.getvalue().splitlines()
     assert "\r" not in out.getvalue() and "\x1b" not in out.getvalue()
     assert lines[0] == "[1/2] first: 1/4 runs, 0 s"                  # nothing computed yet: no estimate
-    assert re.fullmatch(r"\[1/2\] first: 2/4 runs, \d+ s, ~\d+ s left", lines[1])
+    assert lines[1] == "[1/2] first: 2/4 runs, 0 s"      # the first point's wait is the start-up: none yet
+    assert re.fullmatch(r"\[1/2\] first: 3/4 runs, \d+ s, ~\d+ s left", lines[2])
     assert lines[-2] == "[1/2] first: 4 runs (1 cached), done in 0 s"
     assert lines[-1] == "[2/2] second: done in 0 s"
 
@@ -52,12 +54,14 @@ def test_one_line_redrawn_on_a_terminal(monkeypatch):
     p = Progress(stages=1, stream=out, redraw=0.0)
     with p:
         p.stage("fig")
-        p.expect(2)
+        p.expect(3)
+        p.update()
         p.update()
         p.update()
     text = out.getvalue()
-    assert text.count("\n") == 1 and text.endswith("\r[1/1] fig: 2 runs, done in 0 s\x1b[K\n")
-    assert "\r[1/1] fig: 1/2 runs, 0 s, ~0 s left\x1b[K" in text
+    assert text.count("\n") == 1 and text.endswith("\r[1/1] fig: 3 runs, done in 0 s\x1b[K\n")
+    assert "\r[1/1] fig: 1/3 runs, 0 s\x1b[K" in text                # the start-up: no estimate yet
+    assert "\r[1/1] fig: 2/3 runs, 0 s, ~0 s left\x1b[K" in text
 
 
 def test_disabled_writes_nothing():
@@ -125,3 +129,21 @@ def test_a_terminal_line_is_cut_to_its_width(monkeypatch):
         p.expect(5)
         p.update()
     assert all(len(part.replace("\x1b[K", "")) <= 29 for part in out.getvalue().replace("\n", "").split("\r"))
+
+
+def test_the_estimate_leaves_out_the_wait_for_the_first_point(monkeypatch):
+    """The first point's wait holds the start-up (imports, compiled code, the pool): a new user's
+    38 s run said "~16 min 47 s left" after it.  The rate is taken from the points after it."""
+    import boomdeploy.compare.progress as P
+
+    clock = [0.0]
+    monkeypatch.setattr(P.time, "monotonic", lambda: clock[0])
+    out = io.StringIO()
+    p = Progress(stream=out, interval=0.0)
+    p.stage("s")
+    p.expect(11)
+    clock[0] = 20.0
+    p.update()              # 20 s of start-up
+    clock[0] = 21.0
+    p.update()              # then 1 s a point: 9 left
+    assert out.getvalue().splitlines()[-1] == "[1] s: 2/11 runs, 21 s, ~9 s left"
