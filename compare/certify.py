@@ -292,7 +292,7 @@ def certify(engine, *, reference=None, cases: list[str] | None = None, workers: 
     if workers < 1:
         raise ParameterError(f"workers must be >= 1, got {workers}")
     say = progress or (lambda line: None)
-    say(f"certifying {engine.name} on {len(refs)} reference cases ({workers} workers)")
+    say(f"certifying {engine.name} on {len(refs)} reference cases ({workers} worker{'s' if workers > 1 else ''})")
     runs = run_all([(with_post_lock(engine, r.post_lock_periods), r.case) for r in refs], workers)
     reports = tuple(judge(r, res, s) for r, (res, s) in zip(refs, runs))
     conv: tuple[Convergence, ...] = ()
