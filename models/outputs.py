@@ -34,10 +34,9 @@ from boomdeploy.result import KINDS, Failure, RunFailure, ScenarioResult, Shape,
 from . import assembly as A
 from . import run as R
 
-def _boom_nodes(model: A.Model, b: A.BoomItems, Q) -> np.ndarray:
+def _boom_nodes(b: A.BoomItems, Q) -> np.ndarray:
     """Absolute node coordinates (x, y, slope_x, slope_y) of boom b: samples x nodes x 4."""
-    idx = np.array([model.node_indices(n) for n in b.nodes])
-    return np.asarray(b.refs)[None] + Q[:, idx]
+    return np.asarray(b.refs)[None] + Q[:, np.array(b.ltg)]
 
 
 def _gauss(n):
@@ -68,7 +67,10 @@ def _curvature(X, e, xi, h):
 def strain_energy(b: A.BoomItems, X) -> np.ndarray:
     """Elastic energy of boom b per sample: over its elements the integral of EI kappa^2/2 +
     EA eps^2/2, the centre line the cubic Hermite interpolation of the nodes' positions and slopes
-    (the ANCF cable's own), kappa as Exudyn's (``_curvature``), eps = |r'| - 1 (5-point Gauss)."""
+    (the ANCF cable's own), kappa as Exudyn's (``_curvature``), eps = |r'| - 1, each with the
+    cable's own Gauss rule (ObjectANCFCable2D, useReducedOrderIntegration = 0: order 9, 5 points,
+    for the axial and order 5, 3 points, for the bending virtual work), so that it is the discrete
+    potential whose gradient Exudyn's elastic forces are."""
     h = b.boom.length / b.boom.n_el
     EA, EI = A.axial_stiffness(b.boom), b.boom.EI
     U = np.zeros(len(X))
@@ -128,8 +130,8 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
     c, s_ = np.cos(hub[:, 2]), np.sin(hub[:, 2])
     for b in model.booms:
         k = b.index
-        X = _boom_nodes(model, b, Q)
-        idx = np.array([model.node_indices(n) for n in b.nodes])
+        X = _boom_nodes(b, Q)
+        idx = np.array(b.ltg)
         B = MV[:, idx]                                    # samples x nodes x (x, y, slope_x, slope_y)
         P_x += B[..., 0].sum(axis=1)
         P_y += B[..., 1].sum(axis=1)
@@ -179,7 +181,7 @@ def shapes(model: A.Model, states: list, at) -> tuple:
         k = int(np.argmin(np.abs(t - when)))
         q = states[k][2]
         for b in model.booms:
-            idx = np.array([model.node_indices(n)[:2] for n in b.nodes])
+            idx = np.array(b.ltg)[:, :2]
             ref = np.array(b.refs)[:, :2]
             pos = ref + q[idx]
             out.append(Shape(t=float(t[k]), boom=b.index, x=pos[:, 0], y=pos[:, 1]))
