@@ -16,7 +16,9 @@ engine beyond it (1e-3 in tau_D, 2e-3 in w_lock and v_lock over L, 2 % of theta_
 cannot give converged (compare.reference.not_converged, with the reason in the report): theta_dot_lock
 without damping, where the root rate is a modal series with no limit (the reference's two-grid bars
 failed to cover its error in 9 of 38 cases of bench/convergence_models.py; the MuJoCo chain gives
-24.0 and 12.4 at N = 20 and 40 against the reference's 8.75 +- 0.46 at k = 1).  A case passes when
+24.0 and 12.4 at N = 20 and 40 against the reference's 8.75 +- 0.46 at k = 1), and M_R_peak without
+damping, the post-lock peak that inherits it (5.1-5.75 at fixed-mT1-k1-z0 from four models and
+their ladders, none settling).  A case passes when
 the engine's status is the reference's and every judged quantity is inside.
 
 Fragile cases (the reference's theta came within FRAGILE_MARGIN of pi/2 before it crossed,
@@ -97,6 +99,7 @@ class CaseReport:
     seconds: float
     problems: tuple[str, ...]
     passage: str = ""                # fragile cases: how the first passage was judged
+    post_lock_periods: float | None = None   # the post-lock window the case ran with (the reference's)
 
     @property
     def passed(self) -> bool:
@@ -105,7 +108,7 @@ class CaseReport:
     def as_dict(self) -> dict:
         row = {"case": self.name, **self.case.as_dict(), "fragile": self.fragile, "verdict":
                "pass" if self.passed else "FAIL", "status": self.status.value,
-               "reference_status": self.reference_status.value}
+               "reference_status": self.reference_status.value, "post_lock_periods": self.post_lock_periods}
         for c in self.checks:
             row[f"{c.quantity}"] = c.engine
             row[f"{c.quantity}_ref"] = c.reference
@@ -255,7 +258,7 @@ def judge(ref, result: Deployment, seconds: float) -> CaseReport:
     if result.histories is not None and ref.histories is not None:
         hist = pair_errors(result, reference_result(ref))
     return CaseReport(ref.name, ref.case, fragile, ref.status, result.status, result.reason, tuple(checks), hist,
-                      seconds, tuple(problems), passage)
+                      seconds, tuple(problems), passage, ref.post_lock_periods)
 
 
 def load_reference():

@@ -31,7 +31,8 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
                               f"(reference table: {cert.reference}); wall time {cert.seconds:.1f} s, "
                               f"{sum(c.seconds for c in cert.cases) / max(1, len(cert.cases)):.2f} s per case."),
                         ("p", "Rule: |engine - reference| <= reference error bar + abs + rel |reference| per "
-                              "quantity (" + "; ".join(f"{q}: abs {t.abs:g}, rel {t.rel:g}"
+                              "quantity (the bar: 3 |L3 - L2| of the reference's ladder of three discretisations "
+                              "where they converge at an order of at least 1/2, else 3 times their range; " + "; ".join(f"{q}: abs {t.abs:g}, rel {t.rel:g}"
                                                        for q, t in TOLERANCES.items())
                               + f"). Fragile cases (a near first passage of pi/2 in the reference) are marked * and "
                               f"allowed {FRAGILE_FACTOR:g} times as much; a fragile case also passes by crossing at "
@@ -39,9 +40,9 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
                               "crossing: a model that differs by more than that gap may cross there), judged with "
                               "the plain allowance: tau_D against the near miss's tau, w_lock and v_lock against the "
                               "reference's histories there. A quantity the reference does not give is not judged, "
-                              "nor one it cannot give converged: theta_dot_lock without damping, whose modal series "
+                              "nor one it cannot give converged: without damping, theta_dot_lock, whose modal series "
                               "has no limit (its two-grid bars failed to cover its error in 9 of 38 cases of "
-                              "bench/convergence_models.py). A case passes when its status is the reference's and "
+                              "bench/convergence_models.py), and M_R_peak, the post-lock peak that inherits it. A case passes when its status is the reference's and "
                               "every judged quantity is inside.")]
     out.append(("h", 2, "Verdict per case"))
     out.append(("table", ["case", "k", "m_T", "m_R", "zeta", "status", "verdict", "seconds", "what is wrong"],
@@ -148,7 +149,9 @@ def write_report(cert: Certificate, out: str | Path, *, plots: bool = False) -> 
     bl = blocks(cert, figures)
     atomic_write(out / "report.md", markdown(bl))
     atomic_write(out / "report.html", to_html(bl, bl[0][2]))
-    write_table(out / "errors.csv", cert.cases, {"engine": cert.engine, "passed": cert.passed})
+    write_table(out / "errors.csv", cert.cases, {
+        "engine": cert.engine, "passed": cert.passed,
+        "post_lock_periods": "each case ran with the reference's window (its row), whatever the engine key says"})
     return out / "report.md"
 
 

@@ -10,10 +10,14 @@ cached under .boomdeploy-cache/ as it finishes) and writes the file with its pro
 
 Method.  Each case runs the Exudyn model (boomdeploy.models) at three discretisations, each
 halving the mesh and the step of the one before: L1 = models.accuracy.start(case) (the default
-answer's discretisation), L2, L3.  The reference is L3; its error bar is 3 |L3 - L2| for every
-scalar (the pair rule of models/accuracy.py, one level finer than the default answer); the
-observed order p = log2(|L2 - L1| / |L3 - L2|) is recorded beside it.  Undamped cases whose first
-passage is fragile carry that warning, and their bars say how far the passage moves.
+answer's discretisation), L2, L3.  The reference is L3; the error bar of each scalar is
+``ladder_bar(L1, L2, L3)``: 3 |L3 - L2| (the pair rule of models/accuracy.py, one level finer
+than the default answer) where the three converge, monotonically or oscillating, at an observed
+order p = log2(|L2 - L1| / |L3 - L2|) of at least 1/2, else 3 (max - min) of the three (the ladder
+diverges or barely converges: it is not in the asymptotic range, so its last difference bounds
+nothing).  p is recorded beside the
+answer.  Undamped cases whose first passage is fragile carry that warning, and their bars say how
+far the passage moves.
 """
 from __future__ import annotations
 
@@ -73,7 +77,7 @@ class ReferenceEngine:
         from dataclasses import replace
 
         from ..models import deploy
-        from ..models.accuracy import errors, start
+        from ..models.accuracy import start
 
         periods = self.post_lock_periods if case.k <= POST_LOCK_K_MAX else None
         L1 = start(case)
@@ -92,7 +96,7 @@ class ReferenceEngine:
                                  **{f: np.interp(tau, h.tau, getattr(h, f)).tolist() for f in ("theta", "v", "w")}}
         if not all(r.locked for r in runs[1:]):
             return replace(ref, info=info)
-        e = errors(runs[2], runs[1], ladder[2])
+        e = ladder_errors(rungs, ladder)
         orders = {q: observed_order(*(rung[q] for rung in rungs)) for q in QUANTITIES}
         info["observed_order"] = orders
         return replace(ref, errors=e, info=info)
@@ -110,12 +114,52 @@ def observed_order(a, b, c) -> float | None:
     return math.log2(abs(b - a) / abs(c - b))
 
 
+SAFETY = 3.0
+"""Roache's safety factor of the two-grid convergence index, as models/accuracy.py uses it."""
+MIN_ORDER = 0.5
+"""The lowest observed order at which the last difference of a ladder is taken to bound its error
+(times SAFETY; an oscillating ladder that converges brackets its limit between its last two
+runs): below it, or where the ladder diverges, the error is SAFETY times the ladder's whole range, the rule Eca & Hoekstra (2014, J. Comput. Phys. 262,
+104-130) give for data outside the asymptotic range.  Measured: the undamped fixed-mT1-k1-z0
+ladder (1.69839, 1.69777, 1.69624 in tau_D, changes growing) had a bar 3 |L3 - L2| = 4.6e-3 that
+did not cover an independent converged model (the MuJoCo chain's 1.7037-1.7057 at N = 30-60)."""
+
+
+def ladder_bar(a: float, b: float, c: float) -> float:
+    """The error bar of the finest of three runs a, b, c, each halving mesh and step (module
+    docstring): SAFETY |c - b| where they converge at order >= MIN_ORDER, else SAFETY (max - min);
+    nan where one is missing."""
+    if not all(x is not None and math.isfinite(x) for x in (a, b, c)):
+        return math.nan
+    if b != a and abs(c - b) <= 2.0 ** -MIN_ORDER * abs(b - a):
+        return SAFETY * abs(c - b)
+    return SAFETY * (max(a, b, c) - min(a, b, c))
+
+
+def ladder_errors(rungs: list[dict], ladder) -> Errors:
+    """The bars of every scalar of a three-run ladder (``rungs``: the runs' scalars, coarse to fine;
+    ``ladder``: their discretisations), by ``ladder_bar``."""
+    return Errors(**{q: ladder_bar(*(r[q] for r in rungs)) for q in QUANTITIES},
+                  method=f"{SAFETY:g} |({ladder[2]}) - ({ladder[1]})| where ({ladder[0]}), ({ladder[1]}) and "
+                         f"({ladder[2]}) converge at order >= {MIN_ORDER:g}, else {SAFETY:g} x "
+                         "the range of the three: answer at the last")
+
+
 UNDAMPED_ROOT_RATE = (
     "not a converged quantity of the reference without damping: a suddenly released root spring gives "
     "every flexural mode of the undamped beam an O(1) share of the root rate (mode n ~ phi_n'(0)^2 / omega_n, "
     "phi_n'(0)^2 ~ omega_n), so the modal series has no limit (docs/models.md); the reference's bars failed "
     "to cover its error in 9 of 38 cases of bench/convergence_models.py, and in 8 of the table's 9 undamped "
     "cases the two finest runs of its ladder differ by 19-52 % of it")
+
+UNDAMPED_POST_LOCK_PEAK = (
+    "not a converged quantity of the reference without damping: the rigid latch stops the root rate, and "
+    "without damping every mode keeps the share of it it had at lock-up (UNDAMPED_ROOT_RATE), so the peak "
+    "root moment after it grows and scatters as a model resolves more modes: at fixed-mT1-k1-z0 the "
+    "reference's ladder gives 5.41, 5.42, 5.34 (n_el = 32, 64, 128), the same runs without numerical "
+    "damping (spectral radius 1) 5.14, 5.67, 5.47, the ritz level 5.42, 5.69, 5.66 at N = 8, 16, 32 and "
+    "the MuJoCo chain 5.27, 5.43, 5.75, 5.53 at N = 20, 30, 40, 60; in 4 of the table's 7 undamped "
+    "post-lock ladders the middle run is outside the other two (docs/reference.md)")
 
 
 @dataclass(frozen=True)
@@ -127,8 +171,11 @@ class NotConverged:
 
 
 def not_converged(case: Case) -> tuple[NotConverged, ...]:
-    """The reference quantities of ``case`` that are not converged answers: theta_dot_lock at zeta = 0."""
-    return (NotConverged("theta_dot_lock", UNDAMPED_ROOT_RATE),) if case.zeta == 0 else ()
+    """The reference quantities of ``case`` that are not converged answers: theta_dot_lock and
+    M_R_peak at zeta = 0."""
+    if case.zeta != 0:
+        return ()
+    return (NotConverged("theta_dot_lock", UNDAMPED_ROOT_RATE), NotConverged("M_R_peak", UNDAMPED_POST_LOCK_PEAK))
 
 
 @dataclass(frozen=True)
@@ -270,19 +317,34 @@ def markdown(table: tuple[ReferenceCase, ...]) -> str:
     return "\n".join(lines) + "\n"
 
 
+TABLE_BEGIN, TABLE_END = "<!-- reference table: begin -->", "<!-- reference table: end -->"
+
+
+def with_table(page: str, table: str) -> str:
+    """``page`` with the text between its TABLE_BEGIN and TABLE_END lines replaced by ``table``
+    (the page's prose is kept); a page without them gets both, around the table, at its end."""
+    block = f"{TABLE_BEGIN}\n{table}{TABLE_END}\n"
+    if TABLE_BEGIN in page and TABLE_END in page:
+        head, rest = page.split(TABLE_BEGIN, 1)
+        return head + block + rest.split(TABLE_END, 1)[1].lstrip("\n")
+    return page + ("\n" if page and not page.endswith("\n") else "") + block
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m boomdeploy.compare.reference", description=__doc__.splitlines()[0])
     p.add_argument("--out", default=str(Path(__file__).with_name(DATA)), help="file to write (default: the shipped one)")
     p.add_argument("--workers", type=int, help="local processes (default: all cores)")
     p.add_argument("--cache", default=".boomdeploy-cache", help="cache folder")
-    p.add_argument("--markdown", help="also write the table as Markdown to this file (docs/reference.md's table)")
+    p.add_argument("--markdown", help="also write the table as Markdown into this page, between its "
+                   "reference-table markers (docs/reference.md)")
     p.add_argument("--only", default="", help="comma-separated case names: recompute only these rows")
     a = p.parse_args(argv)
     out = build(a.out, workers=a.workers, cache_dir=a.cache, only=tuple(filter(None, a.only.split(","))))
     print(f"wrote {out}")
     if a.markdown:
-        Path(a.markdown).write_text(markdown(load(out)))
-        print(f"wrote {a.markdown}")
+        page = Path(a.markdown)
+        page.write_text(with_table(page.read_text() if page.exists() else "", markdown(load(out))))
+        print(f"wrote the table into {a.markdown}")
     return 0
 
 

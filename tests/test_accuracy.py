@@ -8,7 +8,7 @@ import pytest
 
 from boomdeploy import Case, Concern, ParameterError, Status
 from boomdeploy.cli import main
-from boomdeploy.compare.reference import CASES, load
+from boomdeploy.compare.reference import CASES, ladder_bar, load, not_converged
 from boomdeploy.models import Accuracy, axial_factor_for, deploy
 from boomdeploy.reduced import deploy as reduced_deploy
 from boomdeploy.reduced import derivation as D
@@ -30,6 +30,35 @@ def test_reference_table_is_the_documented_benchmark_set():
     assert all(r.errors.tau_D < TARGET.tau_D / 2 and r.errors.w_lock < TARGET.w_lock / 2 for r in damped)
     assert all(len(r.histories.tau) > 100 and r.histories.theta[-1] == pytest.approx(math.pi / 2, abs=1e-3)
                for r in REFERENCE)
+
+
+@pytest.mark.parametrize("p", [0.6, 1.0, 2.0, 3.0])
+@pytest.mark.parametrize("sign", [lambda i: 1, lambda i: -1, lambda i: (-1) ** i], ids=["above", "below", "oscillating"])
+def test_ladder_bar_bounds_the_error_of_a_converging_ladder(p, sign):
+    """q(h) = q* +- C h^p at h, h/2, h/4: the bar of the finest covers its error at every order the
+    rule takes as asymptotic (p >= 1/2), from either side and oscillating about q*."""
+    q = [1.0 + sign(i) * 0.3 * (0.1 / 2**i) ** p for i in range(3)]
+    assert abs(q[2] - 1.0) <= ladder_bar(*q) <= 3 * abs(q[2] - q[1]) * (1 + 1e-12)
+
+
+@pytest.mark.parametrize("q", [(1.0, 1.2, 0.9), (1.0, 0.999, 0.99), (1.0, 0.99, 0.98), (2.0, 2.0, 2.1)],
+                         ids=["oscillating, growing", "diverging", "order 0", "stalled then moving"])
+def test_ladder_bar_takes_the_range_where_the_ladder_is_not_asymptotic(q):
+    """Outside the asymptotic range the last difference bounds nothing: 3 x the range of the three."""
+    assert ladder_bar(*q) == pytest.approx(3 * (max(q) - min(q)))
+    assert ladder_bar(1.0, math.nan, 1.0) != ladder_bar(1.0, math.nan, 1.0)        # nan where one is missing
+
+
+def test_shipped_bars_are_the_ladder_rules():
+    """The table's bars are what ladder_bar gives for its stored ladders (no hand-made bar), and
+    without damping the root rate and the post-lock peak are marked not converged."""
+    for r in REFERENCE:
+        for q in ("tau_D", "w_lock", "theta_dot_lock", "v_lock", "M_R_peak"):
+            rungs = [x[q] for x in r.ladder]
+            expected = ladder_bar(*(math.nan if x is None else x for x in rungs))
+            assert getattr(r.errors, q) == pytest.approx(expected, nan_ok=True, rel=1e-12), (r.name, q)
+        assert {n.quantity for n in not_converged(r.case)} == (
+            {"theta_dot_lock", "M_R_peak"} if r.case.zeta == 0 else set())
 
 
 @pytest.mark.parametrize("ref", [r for r in REFERENCE if r.case.zeta > 0], ids=lambda r: r.name)
