@@ -16,7 +16,7 @@ import threading
 import warnings
 from contextlib import contextmanager
 
-from .case import Case, ParameterError
+from .case import Case, ParameterError, positive
 
 
 def _number(text: str) -> float:
@@ -130,6 +130,9 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument("--json", action="store_true", help="print one JSON object")
     sim.add_argument("--out", help="also write the histories (CSV) and the summary (JSON) into this folder")
     sim.add_argument("--nondimensional", action="store_true", help="outputs over the scenario's [scales]")
+    sim.add_argument("--every", type=float, metavar="DT",
+                     help="with --out: one CSV row per DT of time (in the units of the t column) and at "
+                          "each lock-up, instead of every solver step; the summary still reads every step")
 
     cert = sub.add_parser("certify", help="certify an engine against the reference table: DIR/report.md, "
                           "report.html, errors.csv; exit status 0 when it passes, 5 when not")
@@ -220,6 +223,8 @@ def _simulate(args) -> int:
     from .scenario import read
 
     sc = read(args.file)
+    if args.every is not None:
+        positive("--every", args.every)
     if args.out:
         from .compare.files import check_folder
 
@@ -258,6 +263,8 @@ def _write_scenario_result(result, summary, args) -> None:
     from .compare.files import atomic_write
 
     base = os.path.join(args.out, os.path.splitext(os.path.basename(args.file))[0])
+    if args.every is not None:   # --every is in the t column's unit
+        result = result.sampled(args.every * (result.scenario.scales.time if args.nondimensional else 1.0))
     cols = result.columns(args.nondimensional)
     text = io.StringIO()
     text.write(f"# boomdeploy simulate {os.path.basename(args.file)}: {json.dumps(summary['provenance'])}\n")

@@ -7,7 +7,7 @@ deflection in the root-tangent frame), M_R is the root bending moment over EI/L.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import TYPE_CHECKING
 
@@ -299,6 +299,23 @@ class ScenarioResult:
         out = {"t": self.t / k, "stage": self.stage}
         out.update({n: v / (self.scale(n) if nondimensional else 1.0) for n, v in self.series.items()})
         return out
+
+    def sampled(self, every: float) -> "ScenarioResult":
+        """The same result with its histories kept at the first step of each interval ``every``
+        (in the scenario's time unit) and at every stage's first and last step, so each lock-up
+        instant stays in; lock-ups, shapes and the rest are unchanged.  The solver's steps are
+        what a summary reads: take the summary of the full result."""
+        every = positive("every", every)
+        t, stage = self.t, self.stage
+        if len(t) == 0:
+            return self
+        bin_ = np.floor((t - t[0]) / every)
+        keep = np.ones(len(t), dtype=bool)
+        keep[1:] = bin_[1:] > bin_[:-1]
+        keep[1:] |= stage[1:] != stage[:-1]
+        keep[:-1] |= stage[:-1] != stage[1:]
+        keep[-1] = True
+        return replace(self, t=t[keep], stage=stage[keep], series={n: v[keep] for n, v in self.series.items()})
 
     def to_frame(self, nondimensional: bool = False):
         """The histories as a pandas DataFrame (pandas is optional: ``columns()`` needs none)."""

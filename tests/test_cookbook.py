@@ -53,6 +53,30 @@ def test_unequal_booms_lock_apart_and_the_hub_recoils(capsys, tmp_path):
     assert S.from_dict(saved["parameters"]) == run and d["provenance"] == saved["provenance"]
 
 
+def test_every_thins_the_written_histories_and_keeps_each_lock_up(capsys, tmp_path):
+    """--every 0.05: one CSV row per 0.05 of time and both rows of each lock-up instant (the end of
+    one stage, the start of the next), the first and last step too; the summary still reads every
+    step, so it is unchanged."""
+    def rows(folder):
+        lines = [x for x in (folder / "unequal_booms.csv").read_text().splitlines() if not x.startswith("#")]
+        assert lines[0].startswith("t,stage,")
+        return np.array([[float(v) for v in x.split(",")[:2]] for x in lines[1:]]).T
+
+    _, full = simulate_json(capsys, "unequal_booms.toml", "--out", str(tmp_path / "all"))
+    code, d = simulate_json(capsys, "unequal_booms.toml", "--out", str(tmp_path / "few"), "--every", "0.05")
+    assert code == 0 and d["outputs"] == full["outputs"]
+    (t_all, _), (t, stage) = rows(tmp_path / "all"), rows(tmp_path / "few")
+    dt = S.read(EXAMPLES / "unequal_booms.toml").dt
+    assert len(t) <= t_all[-1] / 0.05 + 2 * len(d["lockups"]) + 2 < len(t_all) / 10
+    assert (t[0], t[-1]) == (t_all[0], t_all[-1]) and np.all(np.diff(t) >= 0)
+    assert np.max(np.diff(t)) < 0.05 + dt + 1e-12
+    for x in d["lockups"]:                                      # the lock-up instant, on both stages
+        at = np.flatnonzero(np.isclose(t, x["t"], rtol=0, atol=1e-12))
+        assert len(at) == 2 and stage[at[1]] == stage[at[0]] + 1
+    assert main(["simulate", str(EXAMPLES / "unequal_booms.toml"), "--every", "-1"]) == 2
+    assert "--every must be > 0" in capsys.readouterr().err
+
+
 def test_constant_torque_drive_with_a_damped_latch_in_si():
     sc = S.read(EXAMPLES / "constant_torque.toml")
     r = simulate_scenario(sc, shapes_at=(0.0, 2.0, 10.0))
