@@ -246,6 +246,8 @@ def _simulate(args) -> int:
         print(f"{sc.name or args.file}: {summary['status']} ({summary['reason']})")
         for x in summary["lockups"]:
             print(f"  boom {x['boom']} locked at t = {x['t']:.10g}, theta' = {x['theta_dot']:.6g}, w = {x['w']:.6g}")
+        for w in summary["warnings"]:
+            print(f"  warning ({w['kind']}): {w['message']}")
         print(f"  {'output':<18}{'min':>14}{'t_min':>11}{'max':>14}{'t_max':>11}{'final':>14}")
         for name, o in summary["outputs"].items():
             if o is not None:

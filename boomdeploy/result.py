@@ -288,6 +288,7 @@ class ScenarioResult:
     shapes: tuple = ()
     failure: Failure | None = None
     info: dict = field(default_factory=dict)
+    warnings: tuple[Caveat, ...] = ()
 
     def scale(self, name: str) -> float:
         """One nondimensional unit of output ``name`` in the scenario's units (its Scales)."""
@@ -346,4 +347,5 @@ class ScenarioResult:
                 "lockups": [{"boom": x.boom, "t": float(x.time / k), "theta_dot": float(x.theta_dot * k),
                              "w": float(x.w / (self.scenario.scales.length if nondimensional else 1.0))}
                             for x in self.lockups],
-                "outputs": out, "info": {k_: v for k_, v in self.info.items() if not isinstance(v, list)}}
+                "outputs": out, "warnings": [w.as_dict() for w in self.warnings],
+                "info": {k_: v for k_, v in self.info.items() if not isinstance(v, list)}}

@@ -495,6 +495,14 @@ class Boom:
         """Locked from the start (lock angle 0)."""
         return self.lock_angle == 0.0
 
+    @property
+    def clamped_frequency(self) -> float:
+        """First natural frequency of the boom clamped at its root (rad per time unit): Rayleigh's
+        estimate with the static tip-load shape, omega^2 = 3 EI / (L^3 (tip_mass + 33/140 m L)),
+        exact without beam mass and 1.5 % high without a tip mass (3.568 against the exact
+        3.516 sqrt(EI / (m L^4))); the tip inertia is left out."""
+        return math.sqrt(3.0 * self.EI / (self.length**3 * (self.tip_mass + 33.0 / 140.0 * self.mass)))
+
 
 EVENTS = (None, "first-locked", "all-locked")
 

@@ -29,7 +29,7 @@ import numpy as np
 
 from boomdeploy import scenario as S
 from boomdeploy.case import ParameterError
-from boomdeploy.result import KINDS, Failure, RunFailure, ScenarioResult, Shape, Status
+from boomdeploy.result import KINDS, Caveat, Concern, Failure, RunFailure, ScenarioResult, Shape, Status
 
 from . import assembly as A
 from . import run as R
@@ -188,6 +188,27 @@ def shapes(model: A.Model, states: list, at) -> tuple:
     return tuple(out)
 
 
+STEPS_PER_PERIOD = 20
+"""Fewest steps per period of a boom's first clamped mode below which a run is warned: at
+dt omega = 2 pi / 20 generalized-alpha lengthens that period by ~1 % (its period error is
+~ (dt omega)^2 / 12, that of the trapezoidal rule; Hilber, Hughes & Taylor 1977), and a coarser
+step smears the vibration after lock-up and the lock-up instant with it."""
+
+
+def step_warnings(sc: S.Scenario) -> tuple[Caveat, ...]:
+    """A RESOLUTION caveat for each boom whose first clamped period (Boom.clamped_frequency) the
+    scenario's step resolves with fewer than STEPS_PER_PERIOD steps."""
+    out = []
+    for i, b in enumerate(sc.booms):
+        period = 2 * math.pi / b.clamped_frequency
+        if sc.dt * STEPS_PER_PERIOD > period:
+            out.append(Caveat(Concern.RESOLUTION,
+                              f"solver.dt = {sc.dt:g} resolves boom {i}'s first clamped period {period:.3g} with "
+                              f"{period / sc.dt:.1f} steps, fewer than {STEPS_PER_PERIOD}: its vibration and "
+                              f"lock-up time are not converged; use dt <= {period / STEPS_PER_PERIOD:.3g}"))
+    return tuple(out)
+
+
 def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WALL_LIMIT,
                       on_step=None) -> ScenarioResult:
     """Run scenario ``sc`` (its solver settings and end) and return its outputs; a breakdown is
@@ -229,4 +250,5 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
     info = {**run.info, "wall_time_s": time.perf_counter() - start, "n_ode2": model.mbs.systemData.ODE2Size(),
             "dt": sc.dt}
     return ScenarioResult(scenario=sc, status=status, reason=reason, t=t, stage=stage, series=series,
-                          lockups=run.lockups, shapes=shapes(model, states, at), failure=failure, info=info)
+                          lockups=run.lockups, shapes=shapes(model, states, at), failure=failure, info=info,
+                          warnings=step_warnings(sc))

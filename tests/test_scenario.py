@@ -2,6 +2,8 @@
 (coarse meshes, short runs)."""
 import dataclasses
 import math
+from dataclasses import replace
+from pathlib import Path
 
 import exudyn as exu
 import numpy as np
@@ -11,7 +13,7 @@ from exudyn.itemInterface import (CoordinateConstraint, MarkerBodyRigid, MarkerN
                                   ObjectConnectorTorsionalSpringDamper, ObjectGenericODE2, ObjectGround,
                                   ObjectRigidBody2D)
 
-from boomdeploy import Case, ParameterError
+from boomdeploy import Case, Concern, ParameterError
 from boomdeploy import scenario as S
 from boomdeploy.models import assembly as A
 from boomdeploy.models import build_model, memo_scenario, run, spec
@@ -417,3 +419,34 @@ def test_verlet_refuses_an_unstable_step():
     with pytest.raises(ParameterError, match=r"solver\.dt = 0\.001 is above velocity Verlet's stable step"):
         simulate_scenario(verlet_free_hub(0.8, 1e-3))
 
+
+
+@pytest.mark.parametrize("mu", [0.0, 0.1, 1.0, 10.0])
+def test_clamped_frequency_is_the_cantilevers_within_rayleighs_bound(mu):
+    """Boom.clamped_frequency (Rayleigh, static tip-load shape) against the root beta of the
+    Euler-Bernoulli cantilever with a tip mass mu m L: 1 + cos b cosh b + mu b (cos b sinh b -
+    sin b cosh b) = 0, omega = b^2 sqrt(EI / (m L^4)); Rayleigh's quotient is an upper bound."""
+    from scipy.optimize import brentq
+
+    m, L, EI = 2.0, 3.0, 5.0
+    b = S.Boom(length=L, EI=EI, mass_per_length=m, tip_mass=mu * m * L)
+    f = lambda x: 1 + math.cos(x) * math.cosh(x) + mu * x * (math.cos(x) * math.sinh(x) - math.sin(x) * math.cosh(x))  # noqa: E731
+    beta = brentq(f, 0.05, 1.9)
+    exact = beta**2 * math.sqrt(EI / (m * L**4))
+    assert 1.0 <= b.clamped_frequency / exact <= 1.016
+
+
+def test_a_step_too_coarse_for_the_first_mode_is_warned():
+    """dt above 1/20 of a boom's first clamped period: the result says so (RESOLUTION, naming the
+    boom and the step to use); the cookbook's steps are fine."""
+    from boomdeploy.models.outputs import STEPS_PER_PERIOD, step_warnings
+
+    b = S.Boom(length=1.0, EI=1.0, mass_per_length=1.0, tip_mass=1.0, n_el=2)
+    period = 2 * math.pi / b.clamped_frequency
+    fine = S.Scenario(hub=S.FixedHub(), booms=(b,), end=S.End(1.0), solver=S.Solver(dt=0.9 * period / STEPS_PER_PERIOD))
+    coarse = replace(fine, solver=S.Solver(dt=1.1 * period / STEPS_PER_PERIOD))
+    assert step_warnings(fine) == ()
+    (w,) = step_warnings(coarse)
+    assert w.kind is Concern.RESOLUTION and "boom 0" in w.message and f"{period / STEPS_PER_PERIOD:.3g}" in w.message
+    for f in sorted((Path(__file__).parents[1] / "examples").glob("*.toml")):
+        assert step_warnings(S.read(f)) == (), f.name
