@@ -144,7 +144,7 @@ def _parser() -> argparse.ArgumentParser:
     cert.add_argument("--convergence", type=int, metavar="N", help="reference cases rerun on the engine's "
                       "refined discretisation (default 3; 0: none)")
     cert.add_argument("--no-plots", action="store_true", help="no history plots")
-    cert.add_argument("--no-progress", action="store_true", help="no progress lines")
+    _add_quiet(cert)
 
     rep = sub.add_parser("reproduce", help="regenerate the memo's figures 3-9, check its claims, and more")
     rep.add_argument("--out", default="out", help="output folder (default out/); its cache/ makes reruns cheap")
@@ -443,7 +443,7 @@ def _certify(args) -> int:
         import matplotlib
 
         matplotlib.use("Agg")          # files only: the CLI chooses the backend, the package never does
-    say = None if args.no_progress else (lambda line: print(line, file=sys.stderr, flush=True))
+    say = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
     cases = None if args.cases is None else [c.strip() for c in args.cases.split(",") if c.strip()]
     cert = certify(engine, cases=cases, workers=args.workers, convergence=args.convergence, progress=say)
     report = write_report(cert, args.out, plots=not args.no_plots)
