@@ -2,8 +2,11 @@
 
     progress = Progress(stages=3)
     progress.stage("figs 5-6: deployments")    # ends the previous stage, starts this one
-    progress.expect(784, cached=196)           # this stage has 784 more points, 196 already done
+    progress.reserve(980)                      # what its sweeps will bring, when known beforehand
+    progress.expect(784, cached=196)           # a sweep: 784 points, 196 already done (of the 980)
     progress.update(8)                         # 8 points computed
+    progress.stage("map", open_ended=True)     # its sweeps depend on each other's results:
+    progress.detail("exudyn: bisection 2 of 6")  # the total is what is known so far ("120/480+")
     progress.finish()                          # ends the last stage
 
 A sweep given a Progress adds its points to the current stage (compare.sweep), so ``reproduce``,
@@ -43,6 +46,9 @@ class Progress:
     _name: str | None = field(default=None, init=False)
     _index: int = field(default=0, init=False)
     _total: int = field(default=0, init=False)
+    _reserved: int = field(default=0, init=False)       # of _total: points no sweep has brought yet
+    _open: bool = field(default=False, init=False)      # more points than _total may come
+    _detail: str = field(default="", init=False)
     _done: int = field(default=0, init=False)
     _computed: int = field(default=0, init=False)
     _t0: float = field(default=0.0, init=False)
@@ -57,17 +63,33 @@ class Progress:
     def _tty(self) -> bool:
         return bool(getattr(self._out, "isatty", lambda: False)())
 
-    def stage(self, name: str) -> None:
-        """End the current stage (if any) and start the next one, called ``name``."""
+    def stage(self, name: str, open_ended: bool = False) -> None:
+        """End the current stage (if any) and start the next one, called ``name``.  open_ended: its
+        sweeps are not known beforehand (each depends on the last one's results), so the total
+        shown is the points known so far, marked "+"."""
         self.finish()
-        self._name, self._index = name, self._index + 1
-        self._total = self._done = self._computed = 0
+        self._name, self._index, self._open, self._detail = name, self._index + 1, open_ended, ""
+        self._total = self._done = self._computed = self._reserved = 0
         self._t0 = self._shown = time.monotonic()
         self._show(final=False, force=True)
 
-    def expect(self, total: int, cached: int = 0) -> None:
-        """The current stage has ``total`` more points, ``cached`` of them already done."""
+    def reserve(self, total: int) -> None:
+        """The current stage's sweeps will bring ``total`` points: count them in its total now,
+        so that it does not grow sweep by sweep."""
         self._total += total
+        self._reserved += total
+
+    def detail(self, text: str) -> None:
+        """What part of the current stage runs now (shown after its name, at the next line)."""
+        self._detail = text
+        self._show(final=False, force=False)
+
+    def expect(self, total: int, cached: int = 0) -> None:
+        """The current stage has ``total`` more points, ``cached`` of them already done; the
+        reserved points are taken first."""
+        taken = min(total, self._reserved)
+        self._reserved -= taken
+        self._total += total - taken
         self._done += cached
         self._show(final=False, force=False)
 
@@ -89,7 +111,7 @@ class Progress:
         """The text shown for the current stage."""
         head = f"[{self._index}/{self.stages}]" if self.stages else f"[{self._index}]"
         elapsed = time.monotonic() - self._t0
-        text = f"{head} {self._name}"
+        text = f"{head} {self._name}" + (f" ({self._detail})" if self._detail and not final else "")
         if stopped:
             runs = f"{self._done}/{self._total} runs, " if self._total else ""
             return f"{text}: stopped after {runs}{_duration(elapsed)}"
@@ -103,8 +125,9 @@ class Progress:
         # the rate after the first point: the wait for it holds the start-up (imports, compiled
         # code, the pool), which a new user saw turn a 38 s run into "~16 min 47 s left"
         since = time.monotonic() - self._t_first
-        eta = f", ~{_duration(since / (self._computed - 1) * left)} left" if self._computed > 1 and left else ""
-        return f"{text}: {self._done}/{self._total} runs, {_duration(elapsed)}{eta}"
+        eta = f", ~{_duration(since / (self._computed - 1) * left)} left" + (" of these" if self._open else "") \
+            if self._computed > 1 and left else ""
+        return f"{text}: {self._done}/{self._total}{'+' if self._open else ''} runs, {_duration(elapsed)}{eta}"
 
     def _show(self, final: bool, force: bool, stopped: bool = False) -> None:
         if not self.enabled or self._name is None:

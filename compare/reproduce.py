@@ -240,12 +240,14 @@ def deployment_data(run: Run):
     lock-up, then the window): one run for both figures; a deployment-only run only where the
     post-lock window failed after lock-up."""
     cases = [Case(k) for k in run.plan.k_grid]
-    red = run.sweep([ReducedEngine(l) for l in LEVELS5], cases)
     both = [Case(k) for k in run.plan.k_moment if k in run.plan.k_grid]
+    exudyn = [ExudynEngine(n, dt, estimate=False) for n, dt in run.plan.exudyn]
+    run.progress.reserve(len(LEVELS5) * len(cases) + len(fig9_exudyn(run)) * len(both)
+                         + len(exudyn) * (len(cases) - len(both)))
+    red = run.sweep([ReducedEngine(l) for l in LEVELS5], cases)
     post = run.sweep(fig9_exudyn(run), both)
     again = {Case(r["k"]) for r in post if r["status"] != "locked"}
-    exu = run.sweep([ExudynEngine(n, dt, estimate=False) for n, dt in run.plan.exudyn],
-                    [c for c in cases if c not in both or c in again])
+    exu = run.sweep(exudyn, [c for c in cases if c not in both or c in again])
     return red, [*exu, *(r for r in post if Case(r["k"]) not in again)]
 
 
@@ -478,6 +480,7 @@ def threshold(run: Run, make_engine, cells, guides=()) -> dict:
         rs = run.sweep([engine], [Case(k, m_T=c[1], m_R=c[0]) for c, k in pts])
         return {pt: r for pt, r in zip(pts, rs)}
 
+    run.progress.detail(f"{engine.name}: scan")
     got = rows_of(windows)
     for _ in range(2):      # widen a window where its lowest point is past, or where no point is
         more = {}
@@ -497,10 +500,11 @@ def threshold(run: Run, make_engine, cells, guides=()) -> dict:
             rs = [got[(cell, k)] for k in windows[cell]]
             i = next((j for j, r in enumerate(rs) if beyond(criterion, r, tr[cell])), None)
             brackets[(criterion, cell)] = (rs[i - 1]["k"], rs[i]["k"]) if i else None
-    for _ in range(run.plan.map_bisections):     # both criteria's brackets in one sweep a round
+    for i in range(run.plan.map_bisections):     # both criteria's brackets in one sweep a round
         mids = {key: math.sqrt(br[0] * br[1]) for key, br in brackets.items() if br}
         if not mids:
             break
+        run.progress.detail(f"{engine.name}: bisection {i + 1} of {run.plan.map_bisections}")
         rs = run.sweep([engine], [Case(m, m_T=c[1], m_R=c[0]) for (_, c), m in mids.items()])
         for ((criterion, c), m), r in zip(mids.items(), rs):
             a, b = brackets[(criterion, c)]
@@ -564,7 +568,7 @@ def reproduce(out: str | Path, plan: Plan = FULL, *, workers: int | None = None,
         d9 = do_fig9(run)
         stage("ritz: tau_D and w_lock against k for several N, with the Exudyn band")
         do_ritz(run)
-        stage("threshold map: k* over (m_R, m_T) for f4, linear, ritz and Exudyn")
+        stage("threshold map: k* over (m_R, m_T) for f4, linear, ritz and Exudyn", open_ended=True)
         maps = do_threshold_map(run)
         stage("claims report and errata consequences")
         rows = claims(run, d56, d7, d8, d9, maps, fragile_points(red, exu, run.plan.exudyn[-1]))

@@ -37,6 +37,31 @@ def test_plain_lines_off_a_terminal():
     assert lines[-1] == "[2/2] second: done in 0 s"
 
 
+def test_a_reserved_total_does_not_grow_sweep_by_sweep():
+    """A stage that knows its sweeps reserves their points: the total is the whole stage's from the
+    start; an open-ended one (the threshold map) marks its known-so-far total "+" and names the
+    part that runs."""
+    out = io.StringIO()
+    p = Progress(stages=2, stream=out, interval=0.0)
+    p.stage("figs")
+    p.reserve(6)
+    p.expect(2)
+    p.update(2)
+    p.expect(4, cached=1)
+    p.update(3)
+    p.stage("map", open_ended=True)
+    p.detail("exudyn: bisection 1 of 6")
+    p.expect(3)
+    p.update(3)
+    p.finish()
+    lines = out.getvalue().splitlines()
+    totals = {int(m.group(1)) for x in lines if x.startswith("[1/2]") and (m := re.search(r"/(\d+) runs", x))}
+    assert totals == {6}
+    assert "[1/2] figs: 6 runs (1 cached), done in 0 s" in lines
+    assert any(re.match(r"\[2/2\] map \(exudyn: bisection 1 of 6\): \d/3\+ runs", x) for x in lines)
+    assert lines[-1] == "[2/2] map: 3 runs, done in 0 s"
+
+
 def test_plain_lines_are_throttled():
     out = io.StringIO()
     p = Progress(stream=out, interval=3600.0)
