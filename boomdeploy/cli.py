@@ -340,6 +340,9 @@ def _compare(args) -> int:
             "results": [{k: v for k, v in r.summary().items() if k not in ("case", "provenance", "info")}
                         for r in results]}
     print(markdown_text(rows, meta, f"Errors against {engines[0].name}"), end="")
+    for r in results:       # the table says "failed"; why, where the user reads it
+        if r.status.value != "locked":
+            print(f"{r.model}: {r.status.value}: {r.reason}")
     if args.out:
         write_table(args.out, rows, meta, f"Errors against {engines[0].name}")
     return 0

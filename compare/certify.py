@@ -201,7 +201,12 @@ def reference_result(ref) -> Deployment:
                       theta_dot_lock=ref.theta_dot_lock, v_lock=ref.v_lock, histories=ref.histories)
 
 
-def _checks(ref, result: Deployment, factor: float, at=None) -> tuple[list[Check], list[str]]:
+def takes_post_lock(engine, periods: float | None) -> bool:
+    """Whether ``engine`` runs the post-lock window of ``periods`` when asked (``with_post_lock``)."""
+    return getattr(with_post_lock(engine, periods), "post_lock_periods", None) == periods
+
+
+def _checks(ref, result: Deployment, factor: float, at=None, asked: bool = True) -> tuple[list[Check], list[str]]:
     """The quantities of a locked result against the reference's answer, or (``at``: a NearMiss)
     against the reference's histories at its near miss."""
     skip = {n.quantity: n.reason for n in ref.not_converged}
@@ -222,15 +227,16 @@ def _checks(ref, result: Deployment, factor: float, at=None) -> tuple[list[Check
         ok = math.isfinite(x) and abs(x - r) <= allowed
         checks.append(Check(q, x, r, bar, allowed, ok))
         if not math.isfinite(x):
-            problems.append(f"{q}: the engine gives none" + (" (was it asked for the post-lock window?)"
-                                                             if q == "M_R_peak" else ""))
+            hint = "" if q != "M_R_peak" else " (it was asked for the reference's post-lock window)" if asked \
+                else " (it takes no post_lock_periods, so it could not be asked for the post-lock window)"
+            problems.append(f"{q}: the engine gives none{hint}")
         elif not ok:
-            problems.append(f"{q} = {x:.6g} differs from the reference {r:.6g} by {x - r:+.3g}, "
+            problems.append(f"{q} = {x + 0.0:.6g} differs from the reference {r:.6g} by {x - r:+.3g}, "
                             f"more than the {allowed:.3g} allowed")
     return checks, problems
 
 
-def judge(ref, result: Deployment, seconds: float) -> CaseReport:
+def judge(ref, result: Deployment, seconds: float, asked: bool = True) -> CaseReport:
     """One reference case against the engine's result (the rule of this module's docstring)."""
     fragile = bool(ref.fragile)
     problems: list[str] = []
@@ -241,7 +247,7 @@ def judge(ref, result: Deployment, seconds: float) -> CaseReport:
     elif result.status is not ref.status:
         problems.append(f"status {result.status.value}, the reference is {ref.status.value}")
     if result.status is ref.status is Status.LOCKED:
-        checks, found = _checks(ref, result, FRAGILE_FACTOR if fragile else 1.0)
+        checks, found = _checks(ref, result, FRAGILE_FACTOR if fragile else 1.0, asked=asked)
         passage = "at the reference's crossing" if fragile else ""
         if found and fragile:
             for miss in ref.near_misses:
@@ -294,12 +300,16 @@ def certify(engine, *, reference=None, cases: list[str] | None = None, workers: 
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     if workers < 1:
         raise ParameterError(f"workers must be >= 1, got {workers}")
+    if convergence is not None and (isinstance(convergence, bool) or not isinstance(convergence, int) or convergence < 0):
+        raise ParameterError(f"convergence (reference cases rerun refined) must be a whole number >= 0, got {convergence!r}")
     say = progress or (lambda line: None)
-    say(f"certifying {engine.name} on {len(refs)} reference cases ({workers} worker{'s' if workers > 1 else ''})")
+    say(f"certifying {engine.name} on {len(refs)} reference case{'s' if len(refs) > 1 else ''} "
+        f"({workers} worker{'s' if workers > 1 else ''})")
     runs = run_all([(with_post_lock(engine, r.post_lock_periods), r.case) for r in refs], workers)
-    reports = tuple(judge(r, res, s) for r, (res, s) in zip(refs, runs))
+    reports = tuple(judge(r, res, s, asked=r.post_lock_periods is None or takes_post_lock(engine, r.post_lock_periods))
+                    for r, (res, s) in zip(refs, runs))
     conv: tuple[Convergence, ...] = ()
-    n_conv = CONVERGENCE_CASES if convergence is None else int(convergence)
+    n_conv = CONVERGENCE_CASES if convergence is None else convergence
     if n_conv > 0 and hasattr(engine, "refined"):
         # the cheapest non-fragile locked cases: the refined run costs ~8x (MuJoCo: 2N hinges, dt / 4)
         picks = sorted((i for i, r in enumerate(refs) if not r.fragile and r.status is Status.LOCKED

@@ -51,7 +51,8 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
                   "pass" if c.passed else "FAIL", _num(c.seconds, ".2f"), "; ".join(c.problems) or "-"]
                  for c in cert.cases]))
     out.append(("h", 2, "Errors against the reference and its error bars"))
-    out.append(("p", "Per quantity: engine - reference (error bar of the reference; allowance)."))
+    out.append(("p", "Per quantity: engine - reference (error bar of the reference; allowance), and the share "
+                     "of the allowance it uses."))
     qs = [q for q in TOLERANCES if any(ch.quantity == q for c in cert.cases for ch in c.checks)]
     rows = []
     for c in cert.cases:
@@ -59,8 +60,10 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
         cells = [c.name + (" *" if c.fragile else "")]
         for q in qs:
             ch = by.get(q)
+            used = f" {100 * abs(ch.error) / ch.allowed:.3g} %" if ch is not None and ch.passed is not None \
+                and ch.allowed > 0 and math.isfinite(ch.error) else ""
             cells.append("-" if ch is None else f"{_num(ch.error, '+.2e')} ({_num(ch.bar, '.1e')}; "
-                         f"{_num(ch.allowed, '.1e')})" + {True: "", False: " FAIL", None: " not judged"}[ch.passed])
+                         f"{_num(ch.allowed, '.1e')}){used}" + {True: "", False: " FAIL", None: " not judged"}[ch.passed])
         h = c.histories
         cells.append("-" if h is None else _num(h.theta_max_abs, ".2e"))
         rows.append(cells)
@@ -96,6 +99,10 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
     return out
 
 
+def _cell(x) -> str:
+    return str(x).replace("|", "\\|")
+
+
 def markdown(bl: list[tuple]) -> str:
     lines: list[str] = []
     for b in bl:
@@ -103,9 +110,9 @@ def markdown(bl: list[tuple]) -> str:
             lines += ["#" * b[1] + " " + b[2], ""]
         elif b[0] == "p":
             lines += [b[1], ""]
-        elif b[0] == "table":
-            lines += ["| " + " | ".join(b[1]) + " |", "|" + "---|" * len(b[1])]
-            lines += ["| " + " | ".join(str(x).replace("|", "/") for x in r) + " |" for r in b[2]] + [""]
+        elif b[0] == "table":   # a | inside a cell ends it: escaped, as GitHub's and Python-Markdown's tables read it
+            lines += ["| " + " | ".join(_cell(x) for x in b[1]) + " |", "|" + "---|" * len(b[1])]
+            lines += ["| " + " | ".join(_cell(x) for x in r) + " |" for r in b[2]] + [""]
         elif b[0] == "img":
             lines += [f"![{b[2]}]({b[1]})", ""]
     return "\n".join(lines)

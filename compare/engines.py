@@ -242,7 +242,8 @@ def safe_run(engine: Engine, case: Case) -> Deployment:
         result = engine(case)
     except ParameterError:
         raise
-    except Exception as exc:  # a broken engine is a recorded failure, not the end of a sweep
+    except (Exception, SystemExit) as exc:  # a broken engine is a recorded failure, not the end of a
+        # sweep; sys.exit() inside one too (a new user's ended certify with no word and its code)
         return Deployment(case, engine.name, Status.FAILED, f"engine {engine.name!r} raised "
                           f"{type(exc).__name__}: {exc}", failure=Failure.EXCEPTION)
     return checked(engine.name, case, result)

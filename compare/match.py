@@ -52,7 +52,7 @@ class PairErrors:
     max abs and RMS of theta [rad], v/L, w/L over the matched window [0, tau_end], and the
     differences (model - against) of tau_D, w_lock and the peak post-lock-up root moment; the sum
     of both engines' error bars of each (``bars_<q>``: a difference within them is no
-    disagreement), and both engines' warnings."""
+    disagreement; nan where neither engine states one), and both engines' warnings."""
 
     model: str
     against: str
@@ -68,9 +68,9 @@ class PairErrors:
     d_tau_D: float = math.nan
     d_w_lock: float = math.nan
     d_M_R_peak: float = math.nan
-    bars_tau_D: float = 0.0
-    bars_w_lock: float = 0.0
-    bars_M_R_peak: float = 0.0
+    bars_tau_D: float = math.nan
+    bars_w_lock: float = math.nan
+    bars_M_R_peak: float = math.nan
     warnings: str = ""
 
     def as_dict(self) -> dict:
@@ -101,8 +101,10 @@ def pair_errors(a: Deployment, b: Deployment, n_points: int = 2001) -> PairError
             found[f"{name}_rms"] = float(np.sqrt(np.mean(e**2)))
     pa = a.post_lock.M_R_peak if a.post_lock else math.nan
     pb = b.post_lock.M_R_peak if b.post_lock else math.nan
-    # the two engines' error bars added: a difference within them is no disagreement
-    bars = {f"bars_{q}": _bar(a, q) + _bar(b, q) for q in ("tau_D", "w_lock", "M_R_peak")}
+    # the two engines' error bars added: a difference within them is no disagreement; nan where
+    # neither states one (0 would read as two exact answers)
+    bars = {f"bars_{q}": math.nan if math.isnan(_bar(a, q)) and math.isnan(_bar(b, q))
+            else float(np.nansum([_bar(a, q), _bar(b, q)])) for q in ("tau_D", "w_lock", "M_R_peak")}
     warnings = "; ".join(f"{r.model}: {w.kind.value}" for r in (a, b) for w in r.warnings)
     return PairErrors(model=a.model, against=b.model, status=a.status.value, against_status=b.status.value,
                       d_tau_D=_diff(a.tau_D, b.tau_D), d_w_lock=_diff(a.w_lock, b.w_lock),
@@ -110,6 +112,7 @@ def pair_errors(a: Deployment, b: Deployment, n_points: int = 2001) -> PairError
 
 
 def _bar(r: Deployment, q: str) -> float:
-    """An engine's error bar of q (0 where it states none: its answer taken as exact)."""
+    """An engine's error bar of q (nan where it states none; beside a stated one, its answer is
+    taken as exact)."""
     e = getattr(r.errors, q) if r.errors is not None else math.nan
-    return float(e) if math.isfinite(e) else 0.0
+    return float(e) if math.isfinite(e) else math.nan

@@ -104,7 +104,10 @@ def as_engine(obj, *, name: str | None = None, post_lock_periods: float | None =
         if unknown:
             raise ParameterError(f"engine {obj.name!r} has no option(s) {unknown}; its fields: {sorted(fields)}")
         return dataclasses.replace(obj, **changes)
-    if not callable(obj) or inspect.isclass(obj):
+    if inspect.isclass(obj):
+        raise ParameterError(f"engine {name!r} is the class {obj.__name__}: name an instance of it (an engine "
+                             "object with name, key and __call__) or a function of a Case")
+    if not callable(obj):
         raise ParameterError(f"engine {name!r} is {type(obj).__name__}, neither a function of a Case nor an "
                              "engine object")
     return adapter(obj, name=name, post_lock_periods=post_lock_periods, **options)
@@ -168,6 +171,27 @@ def check_adapter(a) -> None:
         what = "post_lock_periods" if extra and "post_lock_periods" in str(exc) else "option"
         raise ParameterError(f"engine {a.name!r} does not take this {what}: {exc} (its signature: "
                              f"{getattr(a.fn, '__name__', a.fn)}{sig})") from None
+    for key, value in a.options.items():
+        if key in sig.parameters:
+            _check_type(a.name, key, value, sig.parameters[key])
+
+
+_NUMBERS = {"float": (int, float), "int": (int,), "bool": (bool,)}
+
+
+def _check_type(engine: str, key: str, value, param: inspect.Parameter) -> None:
+    """An option whose parameter is annotated float, int or bool, or has such a default, must be
+    one (a CLI word's text that is not a number reaches the function as text)."""
+    ann = param.annotation
+    annotated = ann if isinstance(ann, str) else getattr(ann, "__name__", None)
+    kind, why = annotated, f"annotated {annotated}"
+    if kind not in _NUMBERS and param.default is not inspect.Parameter.empty and param.default is not None:
+        kind, why = type(param.default).__name__, f"its default is {param.default!r}"
+    if kind not in _NUMBERS:
+        return
+    if not isinstance(value, _NUMBERS[kind]) or (kind != "bool" and isinstance(value, bool)):
+        need = {"float": "a number", "int": "a whole number", "bool": "true or false"}[kind]
+        raise ParameterError(f"engine {engine!r}: option {key}={value!r} must be {need} ({why})")
 
 
 def engine_version(engine) -> str | None:

@@ -118,7 +118,8 @@ SAFETY = 3.0
 """Roache's safety factor of the two-grid convergence index, as models/accuracy.py uses it."""
 MIN_ORDER = 0.5
 """The lowest observed order at which the last difference of a ladder is taken to bound its error
-(times SAFETY; an oscillating ladder that converges brackets its limit between its last two
+(times SAFETY: at order p the finest run's error is |L3 - L2| / (2^p - 1), <= 2.41 |L3 - L2| for
+p >= 1/2; an oscillating ladder that converges brackets its limit between its last two
 runs): below it, or where the ladder diverges, the error is SAFETY times the ladder's whole range, the rule Eca & Hoekstra (2014, J. Comput. Phys. 262,
 104-130) give for data outside the asymptotic range.  Measured: the undamped fixed-mT1-k1-z0
 ladder (1.69839, 1.69777, 1.69624 in tau_D, changes growing) had a bar 3 |L3 - L2| = 4.6e-3 that

@@ -31,6 +31,15 @@ import numpy as np
 from ..case import Case
 from ..result import Caveat, Deployment, Errors, Failure, Histories, PostLock, Status
 
+
+def _shown(x) -> str:
+    """x in a message: a number as the shortest text that reads back as it (numpy scalars' repr
+    reads np.float64(...)), anything else as its repr."""
+    if isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, (bool, np.bool_)):
+        return repr(float(x) + 0.0)
+    return repr(x)
+
+
 TOL_TAU = 1e-9        # |tau[-1] - tau_D| / max(1, tau_D): the last sample is the lock-up instant
 TOL_THETA = 1e-6      # |theta(tau_D) - pi/2| and theta above pi/2 before it [rad]
 TOL_STATE = 1e-9      # |v[-1] - v_lock|, |w[-1] - w_lock| and |v| of a fixed hub, over L
@@ -74,7 +83,7 @@ def violations(result, case: Case) -> tuple[Violation, ...]:
         for name in ("tau_D", "w_lock", "theta_dot_lock", "v_lock"):
             x = getattr(result, name)
             if not _finite(x):
-                bad(name, f"must be a finite number on lock-up, got {x!r}")
+                bad(name, f"must be a finite number on lock-up, got {_shown(x)}")
         if _finite(result.tau_D) and result.tau_D <= 0:
             bad("tau_D", f"must be > 0, got {result.tau_D}")
         if _finite(result.theta_dot_lock) and result.theta_dot_lock <= 0:
@@ -129,20 +138,22 @@ def _histories(result: Deployment, case: Case, locked: bool) -> list[Violation]:
     step = np.diff(tau)
     if np.any(step <= 0):
         i = int(np.flatnonzero(step <= 0)[0])
-        out.append(Violation("histories.tau", f"must increase strictly: tau[{i + 1}] = {tau[i + 1]!r} after "
-                             f"tau[{i}] = {tau[i]!r} (a repeated or reversed sample)"))
+        out.append(Violation("histories.tau", f"must increase strictly: tau[{i + 1}] = {_shown(tau[i + 1])} after "
+                             f"tau[{i}] = {_shown(tau[i])} (a repeated or reversed sample)"))
     if abs(tau[0]) > TOL_TAU:
-        out.append(Violation("histories.tau", f"must start at 0 (deployment from rest), starts at {tau[0]!r}"))
+        out.append(Violation("histories.tau", f"must start at 0 (deployment from rest), starts at {_shown(tau[0])}"))
     if abs(theta[0]) > TOL_THETA:
-        out.append(Violation("histories.theta", f"must start at 0 (the stowed boom along +y), starts at {theta[0]!r}"))
+        out.append(Violation("histories.theta", f"must start at 0 (the stowed boom along +y), starts at {_shown(theta[0])}"))
     if case.fixed_hub and np.max(np.abs(v)) > TOL_STATE:
         out.append(Violation("histories.v", f"must be 0 on a fixed hub (m_R = inf), max |v| = {np.max(np.abs(v)):.3g}"))
     if locked and _finite(result.tau_D):
         if abs(tau[-1] - result.tau_D) > TOL_TAU * max(1.0, result.tau_D):
-            out.append(Violation("histories.tau", f"must end at tau_D = {result.tau_D!r} (the lock-up instant), "
-                                 f"ends at {tau[-1]!r}"))
+            out.append(Violation("histories.tau", f"must end at tau_D = {_shown(result.tau_D)} (the lock-up instant), "
+                                 f"ends at {_shown(tau[-1])}"))
         if abs(theta[-1] - math.pi / 2) > TOL_THETA:
-            out.append(Violation("histories.theta", f"must end at pi/2 (lock-up), ends at {theta[-1]!r}"))
+            out.append(Violation("histories.theta", f"must end at pi/2 (lock-up), ends at {_shown(theta[-1])}"
+                                 + (" (theta of the wrong sign? it rises from 0 to +pi/2)"
+                                    if abs(theta[-1] + math.pi / 2) <= TOL_THETA else "")))
         early = np.flatnonzero(theta[:-1] > math.pi / 2 + TOL_THETA)
         if early.size:
             out.append(Violation("tau_D", f"is not the first passage: theta = {theta[early[0]]:.6g} > pi/2 already at "
@@ -150,8 +161,8 @@ def _histories(result: Deployment, case: Case, locked: bool) -> list[Violation]:
         for name, x in (("v", result.v_lock), ("w", result.w_lock)):
             last = arrays[name][-1]
             if _finite(x) and abs(last - x) > TOL_STATE * max(1.0, abs(x)) + TOL_STATE:
-                out.append(Violation(f"{name}_lock", f"= {x!r} differs from the last sample of "
-                                               f"histories.{name}, {last!r}"))
+                out.append(Violation(f"{name}_lock", f"= {_shown(x)} differs from the last sample of "
+                                               f"histories.{name}, {_shown(last)}"))
     return out
 
 
@@ -171,7 +182,7 @@ def _post_lock(result: Deployment) -> list[Violation]:
     if np.any(np.diff(tau) <= 0):
         out.append(Violation("post_lock.tau", "must increase strictly"))
     if not (_finite(p.window) and p.window > 0):
-        out.append(Violation("post_lock.window", f"must be > 0, got {p.window!r}"))
+        out.append(Violation("post_lock.window", f"must be > 0, got {_shown(p.window)}"))
     elif _finite(result.tau_D):
         scale = max(1.0, result.tau_D + p.window)
         if abs(tau[0] - result.tau_D) > 1e-6 * scale or abs(tau[-1] - result.tau_D - p.window) > 1e-3 * p.window:
@@ -179,7 +190,7 @@ def _post_lock(result: Deployment) -> list[Violation]:
                                  f"{p.window:.6g}, runs from {tau[0]:.6g} to {tau[-1]:.6g}"))
     peak, sampled = p.M_R_peak, float(np.max(np.abs(M)))
     if not _finite(peak) or peak < sampled * (1 - TOL_PEAK):
-        out.append(Violation("post_lock.M_R_peak", f"= {peak!r} must be finite and >= max |M_R| = {sampled:.6g}"))
+        out.append(Violation("post_lock.M_R_peak", f"= {_shown(peak)} must be finite and >= max |M_R| = {sampled:.6g}"))
     elif peak > sampled * (1 + MAX_PEAK_GAP) + 1e-12:
         out.append(Violation("post_lock.M_R_peak", f"= {peak:.6g} is far above the sampled max |M_R| = {sampled:.6g}: "
                              "the samples do not resolve the peak (or its sign/units differ)"))

@@ -1,6 +1,7 @@
 """Certification (compare/certify.py, `boomdeploy certify`, boomdeploy.testing.check_engine) on a
 small stand-in reference table made from two Exudyn resolutions (tests/standin_reference.py)."""
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -111,6 +112,15 @@ def test_a_reduced_level_on_the_project_reference_table(tmp_path):
     assert {c.name for c in cert.cases if c.fragile} == {r.name for r in table if r.fragile}
     text = write_report(cert, tmp_path / "f4").read_text()
     assert all((f"| {r.name} * |" in text) == r.fragile for r in table)     # fragile rows marked
+    # every table renders: each row has its header's cells (a | inside a cell is escaped)
+    block = []
+    for line in text.splitlines() + [""]:
+        if line.startswith("|"):
+            block.append(len(re.findall(r"(?<!\\)\|", line)))
+        elif block:
+            assert len(set(block)) == 1, block
+            block = []
+    assert "max \\|theta - theta_ref\\|" in text and " %" in text     # the share of the allowance used
 
 
 def test_the_project_table_judges_what_the_reference_can_give():

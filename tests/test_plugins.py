@@ -2,6 +2,7 @@
 key by themselves, post_lock_periods reaching every engine, engine versions in the tables."""
 import csv
 import json
+import re
 from importlib import metadata
 
 import pytest
@@ -37,6 +38,23 @@ def deploy(case, omega=1.0, post_lock_periods=None):
 
 def no_post_lock(case):
     return deploy(case)
+
+
+def typed(case, steps: int = 10, exact: bool = True, method="closed form", post_lock_periods=None):
+    return deploy(case)
+
+
+def quits(case, post_lock_periods=None):
+    import sys
+
+    sys.exit(3)
+
+
+class Pendulum:
+    name, key = "pendulum", "pendulum"
+
+    def __call__(self, case):
+        return deploy(case)
 '''
 
 
@@ -67,6 +85,29 @@ def test_plug_in_mistakes_are_named_before_anything_runs(third_party):
             get_engine(word)
     with pytest.raises(ParameterError, match="post_lock_periods"):
         get_engine("pendmod:no_post_lock", post_lock_periods=1)
+
+
+def test_option_values_are_checked_against_the_functions_parameters(third_party, capsys):
+    """A word's option reaches a function as text where it is not a number: one whose parameter is
+    annotated or defaulted as a number or a boolean must be one (exit 2 from the CLI, naming it);
+    a text parameter takes text."""
+    for word, said in (("pendmod:deploy:omega=abc", "omega='abc' must be a number (its default is 1.0)"),
+                       ("pendmod:typed:steps=2.5", "steps=2.5 must be a whole number (annotated int)"),
+                       ("pendmod:typed:exact=3", "exact=3 must be true or false (annotated bool)")):
+        with pytest.raises(ParameterError, match=re.escape(said)):
+            get_engine(word)
+        assert main(["run", "--model", word, "--k", "1"]) == 2 and said in capsys.readouterr().err
+    assert get_engine("pendmod:typed:steps=4:exact=false:method=RK45").options == {
+        "steps": 4, "exact": False, "method": "RK45"}
+    with pytest.raises(ParameterError, match="is the class Pendulum: name an instance"):
+        get_engine("pendmod:Pendulum")
+
+
+def test_an_engine_that_exits_is_a_failed_point_not_the_end(third_party, capsys):
+    """sys.exit() inside an engine is its failure (exit status of the verdict, the reason shown),
+    not a silent end of the command with the engine's code."""
+    assert main(["compare", "--k", "1", "--models", "rigid,pendmod:quits"]) == 0
+    assert "pendmod:quits: failed: engine 'pendmod:quits' raised SystemExit: 3" in capsys.readouterr().out
 
 
 def test_the_cli_runs_a_plug_in_from_the_working_folder(third_party, capsys):
