@@ -223,9 +223,9 @@ class Deployment:
         out = {"model": self.model, "status": self.status.value, "reason": self.reason,
                "tau_D": _num(self.tau_D), "w_lock": _num(self.w_lock),
                "theta_dot_lock": _num(self.theta_dot_lock), "v_lock": _num(self.v_lock),
+               "M_R_peak": _num(self.value("M_R_peak")),    # null without a post-lock phase
                "failure": None if self.failure is None else self.failure.value}
         if self.post_lock is not None:
-            out["M_R_peak"] = _num(self.post_lock.M_R_peak)
             out["post_lock_window"] = self.post_lock.window
             out.update({f"post_lock_{k}": v for k, v in self.post_lock.info.items()})
         out["errors"] = None if self.errors is None else self.errors.as_dict()
