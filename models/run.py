@@ -526,7 +526,9 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
             if not np.all(np.abs(qn[tips]) < limits):
                 state["blown"] = True
                 return False
-            if states is not None:
+            # Exudyn calls the post-step function once at the start of a solve too: that state is
+            # the one recorded above, and a second copy would shift the latch sensor's rows by one
+            if states is not None and not (states[-1][0] == len(stages) and states[-1][1] == sd.GetTime()):
                 states.append((len(stages), sd.GetTime(), qn.copy(), np.array(sd.GetODE2Coordinates_t())))
             return not crossed(qn)
 

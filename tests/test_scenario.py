@@ -450,3 +450,28 @@ def test_a_step_too_coarse_for_the_first_mode_is_warned():
     assert w.kind is Concern.RESOLUTION and "boom 0" in w.message and f"{period / STEPS_PER_PERIOD:.3g}" in w.message
     for f in sorted((Path(__file__).parents[1] / "examples").glob("*.toml")):
         assert step_warnings(S.read(f)) == (), f.name
+
+
+def test_latch_moment_is_the_spring_latch_law_at_every_row():
+    """M_latch (the latch sensor, per row of the histories) equals the spring latch's law
+    k (theta - lock angle) + c theta_dot at the same row, for a torque-driven and a spring-driven
+    boom on a hub guided at 45 degrees; t repeats only at the lock-ups (before and after)."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    booms = (S.Boom(length=1.2, EI=2.0, mass_per_length=2.0, tip_mass=0.5, n_el=4, root=(0.1, 0.0),
+                    direction=(1.0, 0.0), sense=1, drive=S.TorqueDrive(1.5),
+                    latch=S.SpringLatch(stiffness=80.0, damping=0.8)),
+             S.Boom(length=0.8, EI=1.0, mass_per_length=3.0, tip_mass=0.2, n_el=4, root=(-0.1, 0.0),
+                    direction=(-1.0, 0.0), sense=-1, drive=S.SpringDrive(2.0, 0.05),
+                    latch=S.SpringLatch(stiffness=50.0, damping=0.5)))
+    sc = S.Scenario(hub=S.GuidedHub(mass=3.0, direction=(0.5**0.5, 0.5**0.5)), booms=booms,
+                    end=S.End(4.0, event="all-locked", after=0.3), solver=S.Solver(dt=2e-3))
+    r = simulate_scenario(sc)
+    assert len(r.lockups) == 2
+    for k, b in enumerate(booms):
+        ml = r.series[f"M_latch[{k}]"]
+        on = np.isfinite(ml)
+        law = b.latch.stiffness * (r.series[f"theta[{k}]"] - b.lock_angle) + b.latch.damping * r.series[f"theta_dot[{k}]"]
+        assert on.sum() > 100 and np.max(np.abs(ml[on] - law[on])) < 1e-12 * np.max(np.abs(law[on]))
+    repeats = r.t[1:][np.diff(r.t) == 0]
+    np.testing.assert_allclose(repeats, sorted(x.time for x in r.lockups), rtol=0, atol=1e-12)
