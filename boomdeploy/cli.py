@@ -512,7 +512,8 @@ def main(argv=None) -> int:
         signal.signal(signal.SIGINT, signal.SIG_DFL)    # a second Ctrl-C ends the process at once
         cache = args.cache if args.command == "sweep" else \
             os.path.join(args.out, "cache") if args.command == "reproduce" else None
-        kept = f": finished points are in the cache {cache}" if cache else ""
+        kept = f": finished points are in the cache {cache}" if cache else \
+            ": no report was written" if args.command == "certify" else ""
         print(f"boomdeploy: interrupted{kept}", file=sys.stderr)
         return 130
     except BrokenPipeError:   # the reader left (| head): no more output, no traceback at exit's flush

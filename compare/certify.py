@@ -41,7 +41,6 @@ import dataclasses
 import math
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 from ..case import Case, ParameterError
@@ -191,8 +190,16 @@ def run_all(tasks: list[tuple[object, Case]], workers: int = 1) -> list[tuple[De
     """Each (engine, case) through safe_run, timed, on ``workers`` processes."""
     if workers <= 1 or len(tasks) <= 1:
         return [_timed(e, c) for e, c in tasks]
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    from .sweep import _kill_workers, start_pool
+
+    pool = start_pool(workers)       # the sweep's: workers leave Ctrl-C to the parent and die with it
+    try:
         return list(pool.map(_timed, *zip(*tasks)))
+    except BaseException:
+        _kill_workers(pool)          # Ctrl-C (or a failure) ends the running cases too, not after them
+        raise
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
 
 
 def reference_result(ref) -> Deployment:

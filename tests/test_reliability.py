@@ -63,8 +63,12 @@ def wait_for(cond, timeout=60.0, what="condition"):
 
 def in_exudyn(p) -> bool:
     """Exudyn's library is loaded by p (the model is being built or solved)."""
+    return in_exudyn_pid(p.pid)
+
+
+def in_exudyn_pid(pid: int) -> bool:
     try:
-        return "exudynCPP" in Path(f"/proc/{p.pid}/maps").read_text()
+        return "exudynCPP" in Path(f"/proc/{pid}/maps").read_text()
     except OSError:
         return False
 
@@ -127,6 +131,23 @@ def test_ctrl_c_on_a_pool_sweep_ends_at_once_and_keeps_the_finished_points(tmp_p
     rows = cached_rows(cache)
     assert 1 <= len(rows) < 8 and all(r["status"] == "locked" for r in rows)
     assert not (tmp_path / "p.csv").exists()
+    wait_for(lambda: not group(p), timeout=5, what="the workers to end")
+
+
+def test_ctrl_c_on_a_pool_certification_ends_at_once_and_says_no_report(tmp_path):
+    """certify on 2 workers: Ctrl-C ends the running cases too (it waited for them: 10 s for a
+    slow engine), and the message says that no report was written."""
+    p = start("certify", POOL_POINTS, "--cases", "fixed-mT1-k0.1-z0.02,fixed-mT1-k1-z0.02,fixed-mT1-k0.3-z0.02",
+              "--workers", "2", "--out", str(tmp_path / "rep"), "-q")
+    try:
+        wait_for(lambda: len(group(p)) >= 3, what="the pool's workers")
+        wait_for(lambda: all(in_exudyn_pid(w) for w in group(p) if w != p.pid), what="the workers' solves")
+        time.sleep(0.5)
+    finally:
+        code, seconds, err = interrupt(p)
+    assert code == 130 and seconds < 2.0, (code, seconds, err)
+    assert "interrupted: no report was written" in err and "Traceback" not in err
+    assert not (tmp_path / "rep" / "report.md").exists()
     wait_for(lambda: not group(p), timeout=5, what="the workers to end")
 
 
