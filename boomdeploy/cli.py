@@ -336,6 +336,13 @@ def _compare(args) -> int:
     if len(engines) < 2:
         raise ParameterError("--models needs at least two models to compare")
     results, rows = compare_case(case, engines)
+    names = [e.name for e in engines]
+    if len(set(names)) < len(names):   # one engine with other options: the rows name the words typed
+        import dataclasses
+
+        words = [w.strip() for w in args.models.split(",") if w.strip()]
+        rows = [dataclasses.replace(r, model=words[i + 1], against=words[0]) for i, r in enumerate(rows)]
+        results = [dataclasses.replace(r, model=w) for r, w in zip(results, words)]
     meta = {"case": case.as_dict(), "reference": engines[0].name, "engines": [_describe(e) for e in engines],
             "results": [{k: v for k, v in r.summary().items() if k not in ("case", "provenance", "info")}
                         for r in results]}

@@ -108,12 +108,14 @@ class CaseReport:
         row = {"case": self.name, **self.case.as_dict(), "fragile": self.fragile, "verdict":
                "pass" if self.passed else "FAIL", "status": self.status.value,
                "reference_status": self.reference_status.value, "post_lock_periods": self.post_lock_periods}
-        for c in self.checks:
-            row[f"{c.quantity}"] = c.engine
-            row[f"{c.quantity}_ref"] = c.reference
-            row[f"{c.quantity}_bar"] = c.bar
-            row[f"d_{c.quantity}"] = c.error
-            row[f"{c.quantity}_allowed"] = c.allowed
+        by = {c.quantity: c for c in self.checks}
+        for q in QUANTITIES:     # every column in every row, empty where not judged: one table shape
+            c = by.get(q)
+            row[f"{q}"] = None if c is None else c.engine
+            row[f"{q}_ref"] = None if c is None else c.reference
+            row[f"{q}_bar"] = None if c is None else c.bar
+            row[f"d_{q}"] = None if c is None else c.error
+            row[f"{q}_allowed"] = None if c is None else c.allowed
         row["not_judged"] = "; ".join(f"{c.quantity}: {c.note}" for c in self.checks if c.passed is None)
         row["passage"] = self.passage
         if self.histories is not None:
@@ -148,6 +150,7 @@ class Certificate:
     reference: str                   # where the reference table came from
     results: tuple[Deployment, ...] = dataclasses.field(default=(), compare=False, repr=False)
     references: tuple = dataclasses.field(default=(), compare=False, repr=False)
+    convergence_error: str = ""      # why the convergence study could not run (refined() raised)
 
     @property
     def passed(self) -> bool:
@@ -316,19 +319,24 @@ def certify(engine, *, reference=None, cases: list[str] | None = None, workers: 
     reports = tuple(judge(r, res, s, asked=r.post_lock_periods is None or takes_post_lock(engine, r.post_lock_periods))
                     for r, (res, s) in zip(refs, runs))
     conv: tuple[Convergence, ...] = ()
+    conv_error = ""
     n_conv = CONVERGENCE_CASES if convergence is None else convergence
     if n_conv > 0 and hasattr(engine, "refined"):
         # the cheapest non-fragile locked cases: the refined run costs ~8x (MuJoCo: 2N hinges, dt / 4)
         picks = sorted((i for i, r in enumerate(refs) if not r.fragile and r.status is Status.LOCKED
                         and runs[i][0].locked), key=lambda i: runs[i][1])[:n_conv]
-        finer = engine.refined()
-        say(f"convergence: {len(picks)} cases on {finer.key}")
-        fine = run_all([(with_post_lock(finer, refs[i].post_lock_periods), refs[i].case) for i in picks], workers)
-        conv = tuple(Convergence(refs[i].name, finer.key, {q: abs(runs[i][0].value(q) - f.value(q))
-                                                          for q in QUANTITIES}, s, f.status)
-                     for i, (f, s) in zip(picks, fine))
+        try:
+            finer = engine.refined()
+        except Exception as exc:     # the engine's own method: its failure is the report's, not ours
+            conv_error = f"the engine's refined() raised {type(exc).__name__}: {exc}"
+        else:
+            say(f"convergence: {len(picks)} cases on {finer.key}")
+            fine = run_all([(with_post_lock(finer, refs[i].post_lock_periods), refs[i].case) for i in picks], workers)
+            conv = tuple(Convergence(refs[i].name, finer.key, {q: abs(runs[i][0].value(q) - f.value(q))
+                                                              for q in QUANTITIES}, s, f.status)
+                         for i, (f, s) in zip(picks, fine))
     return Certificate(describe(engine), reports, conv, time.perf_counter() - start, where,
-                       results=tuple(r for r, _ in runs), references=refs)
+                       results=tuple(r for r, _ in runs), references=refs, convergence_error=conv_error)
 
 
 __all__ = ["certify", "Certificate", "CaseReport", "Check", "Convergence", "Tolerance", "TOLERANCES",

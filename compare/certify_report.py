@@ -88,6 +88,8 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
         out.append(("table", ["case"] + [f"|d {q}|" for q in qs2] + ["refined status", "refined seconds"],
                     [[v.name] + [_num(v.changes[q], ".2e") for q in qs2] + [v.status.value, _num(v.seconds, ".1f")]
                      for v in cert.convergence]))
+    elif cert.convergence_error:
+        out.append(("p", f"Not run: {cert.convergence_error}."))
     else:
         out.append(("p", "Not run: the engine has no refined() discretisation, or convergence was switched off."))
     if figures:

@@ -18,6 +18,7 @@ engine object as a field; one that cannot gets a clear error before anything run
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import importlib
 import inspect
@@ -65,7 +66,12 @@ def plugin(spec: str, *, post_lock_periods: float | None = None):
         except Exception as exc:
             raise ParameterError(f"the plug-in {name!r} ({eps[name].value}) does not load: "
                                  f"{type(exc).__name__}: {exc}") from None
-    return as_engine(obj, name=name, post_lock_periods=post_lock_periods, **_options(items, text))
+    options = _options(items, text)
+    for reserved, why in (("name", "the engine's name is the word's"),
+                          ("post_lock_periods", "it is set by --post-lock and, in certify, by the reference's window")):
+        if reserved in options:
+            raise ParameterError(f"engine {text!r}: {reserved} is not an engine option ({why})")
+    return as_engine(obj, name=name, post_lock_periods=post_lock_periods, **options)
 
 
 def _import(module_name: str, attr: str, spec: str):
@@ -99,10 +105,13 @@ def as_engine(obj, *, name: str | None = None, post_lock_periods: float | None =
         if not dataclasses.is_dataclass(obj):
             raise ParameterError(f"engine {obj.name!r} is not a dataclass: it takes no options "
                                  f"({', '.join(sorted(changes))})")
-        fields = {f.name for f in dataclasses.fields(obj)}
-        unknown = sorted(set(changes) - fields)
+        fields = {f.name: f for f in dataclasses.fields(obj)}
+        unknown = sorted(set(changes) - set(fields))
         if unknown:
             raise ParameterError(f"engine {obj.name!r} has no option(s) {unknown}; its fields: {sorted(fields)}")
+        for key, value in options.items():   # as a function's parameters: by annotation or present value
+            _check_type(obj.name, key, value, inspect.Parameter(key, inspect.Parameter.KEYWORD_ONLY,
+                                                                default=getattr(obj, key), annotation=fields[key].type))
         return dataclasses.replace(obj, **changes)
     if inspect.isclass(obj):
         raise ParameterError(f"engine {name!r} is the class {obj.__name__}: name an instance of it (an engine "
@@ -195,9 +204,20 @@ def _check_type(engine: str, key: str, value, param: inspect.Parameter) -> None:
 
 
 def engine_version(engine) -> str | None:
-    """The version an engine states (None if it states none)."""
+    """The version an engine states; for an engine object that states none, its module's (the
+    ``__version__`` or distribution version with a hash of the module's source, as an Adapter's),
+    so that editing the engine's file reruns a cached sweep (a new user's edit was served from the
+    cache); None where neither is known."""
     v = getattr(engine, "version", None)
-    return None if v is None else str(v)
+    if v is not None:
+        return str(v)
+    module = sys.modules.get(type(engine).__module__)
+    return None if module is None else _module_version_cached(module.__name__)
+
+
+@functools.lru_cache(maxsize=None)
+def _module_version_cached(name: str) -> str:
+    return _module_version(sys.modules[name])
 
 
 def describe(engine) -> dict:

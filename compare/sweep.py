@@ -38,7 +38,9 @@ class Point:
 
     @property
     def key(self) -> str:
-        text = json.dumps({"engine": self.engine.key, "case": self.case.as_dict()}, sort_keys=True)
+        # the version too: an engine object's own key may not carry it (engine_version derives one)
+        text = json.dumps({"engine": self.engine.key, "version": engine_version(self.engine),
+                           "case": self.case.as_dict()}, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 

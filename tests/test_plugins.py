@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from dataclasses import dataclass
+
 from boomdeploy import Deployment, Histories, PostLock, Status
 
 __version__ = "2.5"
@@ -55,6 +57,27 @@ class Pendulum:
 
     def __call__(self, case):
         return deploy(case)
+
+
+@dataclass(frozen=True)
+class Stepped:
+    """An engine object with an option field and a refined() that is broken."""
+    dt: float = 0.01
+    post_lock_periods: float | None = None
+    name = "stepped"
+
+    @property
+    def key(self):
+        return f"stepped:dt={self.dt}"
+
+    def refined(self):
+        raise RuntimeError("no finer step")
+
+    def __call__(self, case):
+        return deploy(case, post_lock_periods=self.post_lock_periods)
+
+
+STEPPED = Stepped()
 '''
 
 
@@ -101,6 +124,26 @@ def test_option_values_are_checked_against_the_functions_parameters(third_party,
         "steps": 4, "exact": False, "method": "RK45"}
     with pytest.raises(ParameterError, match="is the class Pendulum: name an instance"):
         get_engine("pendmod:Pendulum")
+
+
+def test_engine_objects_are_held_to_the_rules_of_functions(third_party, tmp_path, capsys):
+    """An engine object's options are type-checked like a function's; name and post_lock_periods
+    are no options; it gets its module's version (so an edit of its file is not served from the
+    cache); a refined() that raises is a line in the report, not the end of it; compare names two
+    runs of one engine by the words typed."""
+    with pytest.raises(ParameterError, match=re.escape("option dt='abc' must be a number (annotated float)")):
+        get_engine("pendmod:STEPPED:dt=abc")
+    for word in ("pendmod:STEPPED:name=x", "pendmod:deploy:post_lock_periods=2"):
+        with pytest.raises(ParameterError, match="is not an engine option"):
+            get_engine(word)
+    version = plugins.engine_version(get_engine("pendmod:STEPPED:dt=0.02"))
+    assert version.startswith("2.5+src")            # the module's __version__ and a hash of its source
+    out = tmp_path / "rep"
+    assert main(["certify", "pendmod:STEPPED:dt=0.02", "--cases", "fixed-mT1-k0.1-z0.02", "--workers", "1",
+                 "--out", str(out), "-q", "--no-plots"]) == 5
+    assert "Not run: the engine's refined() raised RuntimeError: no finer step." in (out / "report.md").read_text()
+    assert main(["compare", "--k", "1", "--models", "pendmod:deploy,pendmod:deploy:omega=2"]) == 0
+    assert "| pendmod:deploy:omega=2 | pendmod:deploy |" in capsys.readouterr().out
 
 
 def test_an_engine_that_exits_is_a_failed_point_not_the_end(third_party, capsys):
