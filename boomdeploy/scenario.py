@@ -377,7 +377,8 @@ a stop)."""
 @dataclass(frozen=True)
 class RigidLatch:
     """At lock-up the root's rotation relative to the hub is constrained; a perfectly plastic impact
-    (the velocities jump to the mass-orthogonal projection onto the locked constraints)."""
+    (the velocities jump to the mass-orthogonal projection onto the locked constraints); the
+    boom's drives are switched off."""
 
     kind = "rigid"
 
