@@ -22,15 +22,15 @@ class ParameterError(ValueError):
 
 
 def real(name: str, value, allow_inf: bool = False) -> float:
-    """``value`` as a float, or a ParameterError naming ``name`` (no bools, no nan)."""
-    if isinstance(value, bool):
+    """``value`` as a float, or a ParameterError naming ``name`` (no bools, no text, no nan)."""
+    if isinstance(value, (bool, str, bytes)):   # "3" in a TOML file is text: a slip, not a number
         raise ParameterError(f"{name} must be a number, got {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):
         raise ParameterError(f"{name} must be a number, got {value!r}") from None
     if math.isnan(x):
-        raise ParameterError(f"{name} must be a number, got nan")
+        raise ParameterError(f"{name} must be a finite number, got nan")
     if math.isinf(x) and not allow_inf:
         raise ParameterError(f"{name} must be finite, got {x}")
     return x

@@ -689,7 +689,12 @@ def read(path) -> Scenario:
             text = f.read().decode("utf-8")
     except OSError as err:
         raise ParameterError(f"cannot read scenario file {path}: {err.strerror}") from None
-    return loads(text)
+    try:
+        return loads(text)
+    except ParameterError as err:
+        if str(err).startswith("not a TOML file"):     # a syntax error: say which file
+            raise ParameterError(f"{path}: {err}") from None
+        raise
 
 
 def to_dict(s: Scenario) -> dict:

@@ -203,7 +203,8 @@ def step_warnings(sc: S.Scenario) -> tuple[Caveat, ...]:
         period = 2 * math.pi / b.clamped_frequency
         if sc.dt * STEPS_PER_PERIOD > period:
             out.append(Caveat(Concern.RESOLUTION,
-                              f"solver.dt = {sc.dt:g} resolves boom {i}'s first clamped period {period:.3g} with "
+                              f"solver.dt = {sc.dt:g} resolves boom {i}{f' ({b.name})' if b.name else ''}'s first "
+                              f"clamped period {period:.3g} with "
                               f"{period / sc.dt:.1f} steps, fewer than {STEPS_PER_PERIOD}: its vibration and "
                               f"lock-up time are not converged; use dt <= {period / STEPS_PER_PERIOD:.3g}"))
     return tuple(out)
