@@ -26,7 +26,8 @@ def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
     e = cert.engine
     verdict = "PASSED" if cert.passed else "FAILED"
     out: list[tuple] = [("h", 1, f"Certification of engine {e['name']}: {verdict}"),
-                        ("p", f"Engine: {e['name']}, version {e['version']}. Cache key: {e['key']}."),
+                        ("p", f"Engine: {e['name']}, version {e['version']}. Cache key: {e['key']} (each case ran "
+                              "with the reference's post-lock window, whatever the key says of post_lock_periods)."),
                         ("p", f"{len(cert.cases) - len(cert.failures)} of {len(cert.cases)} reference cases pass "
                               f"(reference table: {cert.reference}); wall time {cert.seconds:.1f} s, "
                               f"{sum(c.seconds for c in cert.cases) / max(1, len(cert.cases)):.2f} s per case."),
