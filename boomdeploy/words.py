@@ -24,8 +24,15 @@ def is_import_word(spec: str) -> bool:
 
 
 def entry_points() -> dict:
-    """The installed plug-ins: name -> entry point of the group ``boomdeploy.engines``."""
-    return {ep.name: ep for ep in metadata.entry_points(group=GROUP)}
+    """The installed plug-ins: name -> entry point of the group ``boomdeploy.engines``; a plug-in
+    named like a built-in engine is left out with a warning (the built-in wins)."""
+    import warnings
+
+    eps = {ep.name: ep for ep in metadata.entry_points(group=GROUP)}
+    for name in sorted(set(eps) & set(builtin_names())):
+        warnings.warn(f"the plug-in {name!r} ({eps.pop(name).value}) is shadowed by the built-in engine of that "
+                      "name: register it under another name", stacklevel=2)
+    return eps
 
 
 def check_word(spec: str) -> str:

@@ -170,6 +170,11 @@ def test_entry_point_group(monkeypatch, third_party):
     e = get_engine("pend:omega=1", post_lock_periods=2)
     assert e.name == "pend" and e(Case(0.1)).status is Status.LOCKED
     assert get_engine("f4").name == "f4"                  # built-in names win
+    shadow = metadata.EntryPoint(name="rigid", value="pendmod:deploy", group=plugins.GROUP)
+    monkeypatch.setattr(plugins.metadata, "entry_points", lambda group: [ep, shadow] if group == plugins.GROUP else [])
+    with pytest.warns(UserWarning, match="plug-in 'rigid' .* is shadowed by the built-in"):
+        eps = plugins.entry_points()
+    assert set(eps) == {"pend"}
 
 
 def test_adapter_from_function_and_engine_objects(third_party):
