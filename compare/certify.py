@@ -193,16 +193,10 @@ def run_all(tasks: list[tuple[object, Case]], workers: int = 1) -> list[tuple[De
     """Each (engine, case) through safe_run, timed, on ``workers`` processes."""
     if workers <= 1 or len(tasks) <= 1:
         return [_timed(e, c) for e, c in tasks]
-    from .sweep import _kill_workers, start_pool
+    from .sweep import owned_pool
 
-    pool = start_pool(workers)       # the sweep's: workers leave Ctrl-C to the parent and die with it
-    try:
+    with owned_pool(workers) as pool:   # Ctrl-C ends the running cases too, not after them
         return list(pool.map(_timed, *zip(*tasks)))
-    except BaseException:
-        _kill_workers(pool)          # Ctrl-C (or a failure) ends the running cases too, not after them
-        raise
-    finally:
-        pool.shutdown(wait=False, cancel_futures=True)
 
 
 def reference_result(ref) -> Deployment:

@@ -20,7 +20,9 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 from ..case import Case, ParameterError
@@ -112,6 +114,19 @@ def start_pool(workers: int) -> ProcessPoolExecutor:
         _kill_workers(pool)
         raise KeyboardInterrupt
     return pool
+
+
+@contextmanager
+def owned_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
+    """``start_pool(workers)`` for one piece of work: shut down when it ends, its workers killed
+    at once when it raises (Ctrl-C, a broken worker), so no running task is waited for."""
+    pool = start_pool(workers)
+    try:
+        yield pool
+    except BaseException:
+        _kill_workers(pool)
+        raise
+    pool.shutdown()
 
 
 def _kill_workers(pool: ProcessPoolExecutor) -> None:
@@ -212,12 +227,7 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
             # cold process) instead of each loading them again, in every sweep
             record(_run_chunk(chunks[0][:1], cache))
             chunks[0] = chunks[0][1:]
-            own = start_pool(workers)
-            try:
+            with owned_pool(workers) as own:    # Ctrl-C, a broken worker: ends now; stored points stay
                 for fut in as_completed([own.submit(_run_chunk, c, cache) for c in chunks if c]):
                     record(fut.result())
-            except BaseException:       # Ctrl-C, a broken worker: end now; stored points stay
-                _kill_workers(own)
-                raise
-            own.shutdown()
     return SweepResult(rows=[done[key] for key in keys], computed=len(todo), cached=cached)
