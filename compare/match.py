@@ -99,20 +99,16 @@ def pair_errors(a: Deployment, b: Deployment, n_points: int = 2001) -> PairError
             e = m.a[name] - m.b[name]
             found[f"{name}_max_abs"] = float(np.max(np.abs(e)))
             found[f"{name}_rms"] = float(np.sqrt(np.mean(e**2)))
-    pa = a.post_lock.M_R_peak if a.post_lock else math.nan
-    pb = b.post_lock.M_R_peak if b.post_lock else math.nan
-    # the two engines' error bars added: a difference within them is no disagreement; nan where
-    # neither states one (0 would read as two exact answers)
-    bars = {f"bars_{q}": math.nan if math.isnan(_bar(a, q)) and math.isnan(_bar(b, q))
-            else float(np.nansum([_bar(a, q), _bar(b, q)])) for q in ("tau_D", "w_lock", "M_R_peak")}
+    bars = {f"bars_{q}": _bars(a, b, q) for q in ("tau_D", "w_lock", "M_R_peak")}
     warnings = "; ".join(f"{r.model}: {w.kind.value}" for r in (a, b) for w in r.warnings)
     return PairErrors(model=a.model, against=b.model, status=a.status.value, against_status=b.status.value,
                       d_tau_D=_diff(a.tau_D, b.tau_D), d_w_lock=_diff(a.w_lock, b.w_lock),
-                      d_M_R_peak=_diff(pa, pb), warnings=warnings, **bars, **found)
+                      d_M_R_peak=_diff(a.value("M_R_peak"), b.value("M_R_peak")), warnings=warnings, **bars, **found)
 
 
-def _bar(r: Deployment, q: str) -> float:
-    """An engine's error bar of q (nan where it states none; beside a stated one, its answer is
-    taken as exact)."""
-    e = getattr(r.errors, q) if r.errors is not None else math.nan
-    return float(e) if math.isfinite(e) else math.nan
+def _bars(a: Deployment, b: Deployment, q: str) -> float:
+    """The two engines' error bars of q added (a difference within them is no disagreement); an
+    engine that states none counts as exact beside one that does; nan where neither states one
+    (0 would read as two exact answers)."""
+    stated = [float(e) for r in (a, b) if r.errors is not None and math.isfinite(e := getattr(r.errors, q))]
+    return sum(stated) if stated else math.nan
