@@ -89,6 +89,12 @@ class Errors:
         return {**{q: _num(getattr(self, q)) for q in QUANTITIES}, "method": self.method}
 
 
+SAFETY = 3.0
+"""F_s of the grid convergence index for two grids (P. J. Roache, Verification and Validation in
+Computational Science and Engineering, Hermosa, 1998, ch. 5): an error bar is SAFETY |D_q| with
+the refinement ratio 2 and the order 1 (models/accuracy.py; compare/reference.py's ladders)."""
+
+
 class RunFailure(Exception):
     """Raised inside an engine where a run breaks down; the engine's entry point turns it into a
     FAILED result once, at the top.  ``histories``: what was computed before it broke."""

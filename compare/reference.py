@@ -32,7 +32,7 @@ import numpy as np
 
 from ..case import Case, ParameterError
 from ..provenance import stamp
-from ..result import FRAGILE_MARGIN, QUANTITIES, Caveat, Concern, Deployment, Errors, Histories, Status
+from ..result import FRAGILE_MARGIN, QUANTITIES, SAFETY, Caveat, Concern, Deployment, Errors, Histories, Status
 
 INF = math.inf
 POST_LOCK_PERIODS = 1.5
@@ -114,14 +114,13 @@ def observed_order(a, b, c) -> float | None:
     return math.log2(abs(b - a) / abs(c - b))
 
 
-SAFETY = 3.0
-"""Roache's safety factor of the two-grid convergence index, as models/accuracy.py uses it."""
 MIN_ORDER = 0.5
 """The lowest observed order at which the last difference of a ladder is taken to bound its error
 (times SAFETY: at order p the finest run's error is |L3 - L2| / (2^p - 1), <= 2.41 |L3 - L2| for
 p >= 1/2; an oscillating ladder that converges brackets its limit between its last two
-runs): below it, or where the ladder diverges, the error is SAFETY times the ladder's whole range, the rule Eca & Hoekstra (2014, J. Comput. Phys. 262,
-104-130) give for data outside the asymptotic range.  Measured: the undamped fixed-mT1-k1-z0
+runs): below it, or where the ladder diverges, the error is SAFETY times the ladder's whole
+range, the rule Eca & Hoekstra (2014, J. Comput. Phys. 262, 104-130) give for data outside the
+asymptotic range.  Measured: the undamped fixed-mT1-k1-z0
 ladder (1.69839, 1.69777, 1.69624 in tau_D, changes growing) had a bar 3 |L3 - L2| = 4.6e-3 that
 did not cover an independent converged model (the MuJoCo chain's 1.7037-1.7057 at N = 30-60)."""
 

@@ -25,7 +25,7 @@ import time
 from dataclasses import dataclass, replace
 
 from boomdeploy.case import Case, ParameterError, positive
-from boomdeploy.result import QUANTITIES, Caveat, Concern, Deployment, Errors
+from boomdeploy.result import QUANTITIES, SAFETY, Caveat, Concern, Deployment, Errors
 
 from . import build as B
 from . import run as R
@@ -83,10 +83,6 @@ def start(case: Case) -> Discretisation:
     return Discretisation(32, 5e-4) if case.k <= 10 else Discretisation(64, 2.5e-4)
 
 
-SAFETY = 3.0
-"""F_s of the grid convergence index for two grids (P. J. Roache, Verification and Validation in
-Computational Science and Engineering, Hermosa, 1998, ch. 5): the error bar is SAFETY |D_q| with
-the refinement ratio 2 and the order 1 (module docstring)."""
 
 
 def errors(fine: Deployment, coarse: Deployment, d: Discretisation) -> Errors:
