@@ -676,11 +676,12 @@ def from_dict(d: dict) -> Scenario:
                     solver=_table(Solver, d.get("solver", {}), "solver"), name=d.get("name", ""))
 
 
-def loads(text: str) -> Scenario:
+def loads(text: str, source: str | None = None) -> Scenario:
+    """The scenario of TOML ``text``; ``source``: where it came from, named in a syntax error."""
     try:
         return from_dict(tomllib.loads(text))
     except tomllib.TOMLDecodeError as err:
-        raise ParameterError(f"not a TOML file: {err}") from None
+        raise ParameterError(f"{source + ': ' if source else ''}not a TOML file: {err}") from None
 
 
 def read(path) -> Scenario:
@@ -689,12 +690,7 @@ def read(path) -> Scenario:
             text = f.read().decode("utf-8")
     except OSError as err:
         raise ParameterError(f"cannot read scenario file {path}: {err.strerror}") from None
-    try:
-        return loads(text)
-    except ParameterError as err:
-        if str(err).startswith("not a TOML file"):     # a syntax error: say which file
-            raise ParameterError(f"{path}: {err}") from None
-        raise
+    return loads(text, source=str(path))
 
 
 def to_dict(s: Scenario) -> dict:
