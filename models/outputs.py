@@ -181,10 +181,8 @@ def shapes(model: A.Model, states: list, at) -> tuple:
         k = int(np.argmin(np.abs(t - when)))
         q = states[k][2]
         for b in model.booms:
-            idx = np.array(b.ltg)[:, :2]
-            ref = np.array(b.refs)[:, :2]
-            pos = ref + q[idx]
-            out.append(Shape(t=float(t[k]), boom=b.index, x=pos[:, 0], y=pos[:, 1]))
+            X = _boom_nodes(b, q[None])[0]
+            out.append(Shape(t=float(t[k]), boom=b.index, x=X[:, 0], y=X[:, 1]))
     return tuple(out)
 
 
