@@ -309,13 +309,18 @@ def _grid_number(flag: str, text: str) -> float:
     return x
 
 
+def _items(text: str) -> list[str]:
+    """The items of a comma-separated list (--models, --cases), blanks dropped."""
+    return [w.strip() for w in text.split(",") if w.strip()]
+
+
 def _engines(text: str, post_lock, allow_expensive: bool = False):
     import dataclasses
 
     from .compare import get_engine
     from .compare.engines import ExudynEngine
 
-    engines = [get_engine(w, post_lock_periods=post_lock) for w in text.split(",") if w.strip()]
+    engines = [get_engine(w, post_lock_periods=post_lock) for w in _items(text)]
     if allow_expensive:
         if not any(isinstance(e, ExudynEngine) for e in engines):
             raise ParameterError("--allow-expensive: only for the exudyn model, not in --models")
@@ -340,7 +345,7 @@ def _compare(args) -> int:
     if len(set(names)) < len(names):   # one engine with other options: the rows name the words typed
         import dataclasses
 
-        words = [w.strip() for w in args.models.split(",") if w.strip()]
+        words = _items(args.models)
         rows = [dataclasses.replace(r, model=words[i + 1], against=words[0]) for i, r in enumerate(rows)]
         results = [dataclasses.replace(r, model=w) for r, w in zip(results, words)]
     meta = {"case": case.as_dict(), "reference": engines[0].name, "engines": [_describe(e) for e in engines],
@@ -348,7 +353,7 @@ def _compare(args) -> int:
                         for r in results]}
     print(markdown_text(rows, meta, f"Errors against {engines[0].name}"), end="")
     for r in results:       # the table says "failed"; why, where the user reads it
-        if r.status.value != "locked":
+        if not r.locked:
             print(f"{r.model}: {r.status.value}: {r.reason}")
     if args.out:
         write_table(args.out, rows, meta, f"Errors against {engines[0].name}")
@@ -454,7 +459,7 @@ def _certify(args) -> int:
 
         matplotlib.use("Agg")          # files only: the CLI chooses the backend, the package never does
     say = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
-    cases = None if args.cases is None else [c.strip() for c in args.cases.split(",") if c.strip()]
+    cases = None if args.cases is None else _items(args.cases)
     cert = certify(engine, cases=cases, workers=args.workers, convergence=args.convergence, progress=say)
     report = write_report(cert, args.out, plots=not args.no_plots)
     print(cert.summary())

@@ -241,11 +241,11 @@ def deployment_data(run: Run):
     post-lock window failed after lock-up."""
     cases = [Case(k) for k in run.plan.k_grid]
     both = [Case(k) for k in run.plan.k_moment if k in run.plan.k_grid]
-    exudyn = [ExudynEngine(n, dt, estimate=False) for n, dt in run.plan.exudyn]
-    run.progress.reserve(len(LEVELS5) * len(cases) + len(fig9_exudyn(run)) * len(both)
+    exudyn, post_lock = [ExudynEngine(n, dt, estimate=False) for n, dt in run.plan.exudyn], fig9_exudyn(run)
+    run.progress.reserve(len(LEVELS5) * len(cases) + len(post_lock) * len(both)
                          + len(exudyn) * (len(cases) - len(both)))
     red = run.sweep([ReducedEngine(l) for l in LEVELS5], cases)
-    post = run.sweep(fig9_exudyn(run), both)
+    post = run.sweep(post_lock, both)
     again = {Case(r["k"]) for r in post if r["status"] != "locked"}
     exu = run.sweep(exudyn, [c for c in cases if c not in both or c in again])
     return red, [*exu, *(r for r in post if Case(r["k"]) not in again)]

@@ -62,7 +62,8 @@ and w_lock move by <= 6e-8, against a truncation error in N of >= 1.5e-5 (the de
 2N, k <= 10); undamped (zeta = 0, where the release excites every mode; k = 1, N = 4) by 2e-5,
 against a truncation of 9e-3 (N = 8).  rtol 1e-6 takes 1.3x the steps for nothing that matters
 (the threshold map's 48 k* agree with rtol 1e-10's in 45, these in 44: the others differ by one
-bisection step or are another first crossing); rtol 1e-4 moves undamped tau_D by 1.4e-4.  Steps grow only as tol^(-1/8): they resolve the highest mode's vibration."""
+bisection step or are another first crossing); rtol 1e-4 moves undamped tau_D by 1.4e-4.  Steps
+grow only as tol^(-1/8): they resolve the highest mode's vibration."""
 
 _PEAK_POINTS = 16    # samples of M_R per post-lock-up step for the peak search (then refined)
 
