@@ -60,12 +60,9 @@ def main():
         return time.perf_counter(), s.ru_utime + s.ru_stime, c.ru_utime + c.ru_stime, time.time()
 
     class Profiled(Progress):
-        def stage(self, name):
+        def stage(self, name, open_ended=False):
             stages.append((name, usage()))
-            super().stage(name)
-
-        def finish(self, stopped=False):
-            super().finish(stopped)
+            super().stage(name, open_ended)
 
     R.Progress = Profiled
     t0 = usage()

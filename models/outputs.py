@@ -12,7 +12,8 @@ Histories (one value per step, every stage; names with the boom's index in brack
   the boom locks and for NoLatch);
 - ``hub_x``, ``hub_y``, ``hub_angle``;
 - ``kinetic_energy``, ``P_x``, ``P_y`` (linear momentum), ``H`` (angular momentum about the
-  origin): u^T M v with u the whole system's rigid motions (M is constant for these elements);
+  origin): u^T M v with u the whole system's rigid motions (M is constant for these elements); a
+  prescribed hub has no mass, so with one these are the booms' (and tips') alone;
   ``strain_energy`` of the booms (bending EI kappa^2/2 and axial EA eps^2/2 over the cubic
   Hermite centre line, Gauss quadrature; kappa = r' x r'' / |r'|^2 as Exudyn's) and ``spring_energy`` of the active drive springs, stops
   and spring latches (torque drives and laws have no potential: their work is the user's to add).
@@ -112,17 +113,21 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
     stage = np.array([s[0] for s in states])
     Q, V = np.array([s[2] for s in states]), np.array([s[3] for s in states])
     N = len(t)
-    MV = (M @ V.T).T   # M symmetric: rows of V M
     if model.hub_node is None:
         hub, hub_t = np.zeros((N, 3)), np.zeros((N, 3))
     else:
         i = model.node_indices(model.hub_node)
-        hub, hub_t = Q[:, i], V[:, i]
+        hub, hub_t = Q[:, i], V[:, i].copy()
+    massless = isinstance(model.scenario.hub, S.PrescribedHub)
+    if massless:          # its body's mass only conditions the matrix (assembly.assemble): not counted
+        V = V.copy()
+        V[:, i] = 0.0
+    MV = (M @ V.T).T   # M symmetric: rows of V M
     series = {"hub_x": hub[:, 0], "hub_y": hub[:, 1], "hub_angle": hub[:, 2],
               "kinetic_energy": 0.5 * np.einsum("ij,ij->i", MV, V)}
     # momenta u' M v for the rigid motions u: translation along x, y and rotation about the origin
     P_x, P_y, H = np.zeros(N), np.zeros(N), np.zeros(N)
-    if model.hub_node is not None:
+    if model.hub_node is not None and not massless:
         i = model.node_indices(model.hub_node)
         P_x, P_y = MV[:, i[0]].copy(), MV[:, i[1]].copy()
         H = -hub[:, 1] * MV[:, i[0]] + hub[:, 0] * MV[:, i[1]] + MV[:, i[2]]

@@ -306,7 +306,11 @@ def test_prescribed_hub_at_constant_velocity_carries_the_boom_undeformed():
     np.testing.assert_allclose(r.series["hub_y"], -0.4 * r.t + 0.1, atol=1e-12)
     assert np.max(np.abs(r.series["w[0]"])) < 1e-9
     np.testing.assert_allclose(r.series["tip_x_hub[0]"], 1.1, atol=1e-9)   # root at 0.1, length 1
-    np.testing.assert_allclose(r.series["P_x"], r.series["P_x"][0], rtol=1e-9)
+    # a prescribed hub has no mass: the momenta and energy are the boom's and tip's alone
+    m = sc.booms[0].mass + sc.booms[0].tip_mass
+    np.testing.assert_allclose(r.series["P_x"], 0.3 * m, rtol=1e-9)
+    np.testing.assert_allclose(r.series["P_y"], -0.4 * m, rtol=1e-9)
+    np.testing.assert_allclose(r.series["kinetic_energy"], 0.5 * m * 0.25, rtol=1e-9)
 
 
 def test_no_latch_records_the_event_and_the_first_locked_end():
