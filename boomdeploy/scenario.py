@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import numbers
 import tomllib
 from dataclasses import dataclass, field, fields
 from typing import Callable, Union
@@ -424,8 +425,9 @@ class Boom:
     axial strain ~1e-5 of the bending scale; stiff drives want more, see models.build.AXIAL_STRAIN),
     tip_mass and tip_inertia (a point mass and its rotary inertia on the tip), root (position in
     the hub frame), direction (of the boom at the start, hub frame), sense (+1 counter-clockwise,
-    -1 clockwise), drive, lock_angle (theta at lock-up, relative to the hub, in (-pi, pi]; 0:
-    clamped from the start), latch, name."""
+    -1 clockwise), drive, lock_angle (theta at lock-up, relative to the hub, in [0, pi]; 0:
+    clamped from the start; pi: it never locks, since theta is measured in (-pi, pi] and a boom
+    folded back onto its hub is not a lock-up; ``free``), latch, name."""
 
     length: float
     EI: float
@@ -454,11 +456,13 @@ class Boom:
         if self.sense not in (1, -1) or isinstance(self.sense, bool):
             raise ParameterError(f"{where}.sense must be +1 (counter-clockwise) or -1 (clockwise), got {self.sense!r}")
         lock = real(f"{where}.lock_angle", self.lock_angle)
-        if not -math.pi < lock <= math.pi:
-            raise ParameterError(f"{where}.lock_angle must be in (-pi, pi], got {lock}")
+        if not 0.0 <= lock <= math.pi:   # theta starts at 0 and grows in the boom's sense
+            raise ParameterError(f"{where}.lock_angle must be in [0, pi] (0: clamped from the start, pi: it "
+                                 f"never locks), got {lock}")
         object.__setattr__(self, "lock_angle", lock)
-        if isinstance(self.n_el, bool) or not isinstance(self.n_el, int) or self.n_el < 1:
+        if isinstance(self.n_el, bool) or not isinstance(self.n_el, numbers.Integral) or self.n_el < 1:
             raise ParameterError(f"{where}.n_el must be an integer >= 1, got {self.n_el!r}")
+        object.__setattr__(self, "n_el", int(self.n_el))   # numpy's integers too (a sweep over np.arange)
         if not isinstance(self.name, str):
             raise ParameterError(f"{where}.name must be a string, got {self.name!r}")
         if isinstance(self.drive, (list, tuple)):
@@ -495,6 +499,11 @@ class Boom:
     def clamped(self) -> bool:
         """Locked from the start (lock angle 0)."""
         return self.lock_angle == 0.0
+
+    @property
+    def free(self) -> bool:
+        """Never locks (lock angle pi): no lock-up is looked for."""
+        return self.lock_angle == math.pi
 
     @property
     def clamped_frequency(self) -> float:

@@ -243,13 +243,14 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
     elif run.ended == "no-lockup":
         status, reason = Status.NO_LOCKUP, f"the end event {sc.end.event!r} did not come by t = {sc.end.time:g}"
     else:
-        clamped = sum(b.clamped for b in sc.booms)
-        all_locked = clamped + len(run.lockups) == len(sc.booms)
+        clamped, free = sum(b.clamped for b in sc.booms), sum(b.free for b in sc.booms)
+        all_locked = clamped + free + len(run.lockups) == len(sc.booms)
         status = Status.LOCKED if all_locked else Status.NO_LOCKUP
         end = f"at t = {t[-1]:g} (stopped by on_step)" if run.ended == "stopped" else f"at t = {sc.end.time:g}"
         reason = (f"{len(run.lockups)} lock-up(s)" + (f", first at t = {run.lockups[0].time:.12g}" if run.lockups else "")
                   + (f", {clamped} boom(s) clamped from the start" if clamped else "")
-                  + ("" if all_locked else f"; {len(sc.booms) - clamped - len(run.lockups)} boom(s) still deploying "
+                  + (f", {free} boom(s) without a lock (lock angle pi)" if free else "")
+                  + ("" if all_locked else f"; {len(sc.booms) - clamped - free - len(run.lockups)} boom(s) still deploying "
                      f"{end}") + ("; stopped by on_step" if run.ended == "stopped" and all_locked else ""))
     info = {**run.info, "wall_time_s": time.perf_counter() - start, "n_ode2": model.mbs.systemData.ODE2Size(),
             "dt": sc.dt}

@@ -514,7 +514,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
     limits = np.repeat([_BLOW_UP * b.boom.length for b in model.booms], 2)
 
     while True:
-        waiting = [b for b in model.booms if b.index not in locked]
+        waiting = [b for b in model.booms if b.index not in locked and not b.boom.free]
         state = {"blown": False}
         if states is not None:
             states.append((len(stages), t, np.array(q), np.array(model.coordinates()[1])))
@@ -593,7 +593,8 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
         locked |= {b.index for b in now}
         model.set_initial(q, v_plus)
         t, from_rest, v = t_lock, False, v_plus
-        if end.event == "first-locked" or (end.event == "all-locked" and len(locked) == len(model.booms)):
+        if end.event == "first-locked" or (end.event == "all-locked" and not [b for b in model.booms if b.index
+                                                                              not in locked and not b.boom.free]):
             ended, t_stop = "event", t_lock + end.after
             if end.after == 0:
                 break

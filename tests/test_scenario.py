@@ -34,6 +34,7 @@ def boom(**kw):
     (lambda: boom(direction=(0.0, 0.0)), r"boom\[0\]\.direction"),
     (lambda: boom(sense=2), r"boom\[0\]\.sense"),
     (lambda: boom(lock_angle=4.0), r"boom\[0\]\.lock_angle"),
+    (lambda: boom(lock_angle=-1.0), r"boom\[0\]\.lock_angle must be in \[0, pi\]"),
     (lambda: boom(n_el=0), r"boom\[0\]\.n_el"),
     (lambda: boom(drive=S.SpringDrive(-1.0)), r"boom\[0\]\.drive\.stiffness"),
     (lambda: boom(drive=S.LawDrive("(pi/2 - theta)**1.5 + bogus")), r"boom\[0\]\.drive\.law.*bogus"),
