@@ -24,7 +24,7 @@ import inspect
 import math
 import numbers
 import tomllib
-from dataclasses import dataclass, field, fields
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Callable, Union
 
 import numpy as np
@@ -82,8 +82,10 @@ class Expression:
         return x
 
     def _at(self, values) -> str:
-        return ", ".join(f"{n} = {v:.6g}" if isinstance(v, (int, float)) else f"{n} = {v!r}"
-                         for n, v in zip(self.variables, values))
+        """The values the formula read (a string reads only its names: a state it does not use is
+        not computed, so it is not shown), -0 as 0."""
+        return ", ".join(f"{n} = {v + 0.0:.6g}" if isinstance(v, (int, float)) else f"{n} = {v!r}"
+                         for n, v in zip(self.variables, values) if self.uses(n))
 
     def uses(self, name: str) -> bool:
         """Whether the formula reads variable ``name`` (a function: whether it takes it)."""
@@ -644,7 +646,9 @@ class Scenario:
 # --- TOML -------------------------------------------------------------------------------------
 
 def _table(cls, d, where, kinds=None):
-    """A dataclass from a TOML table: unknown keys are refused by name."""
+    """A dataclass from a TOML table: unknown keys are refused by name, missing ones named."""
+    if not isinstance(d, dict):
+        raise ParameterError(f"{where} must be a table ([{where}] or {{ kind = ... }}), got {d!r}")
     d = dict(d)
     if kinds is not None:
         kind = d.pop("kind", None)
@@ -655,10 +659,10 @@ def _table(cls, d, where, kinds=None):
     unknown = set(d) - names
     if unknown:
         raise ParameterError(f"{where}: unknown key(s) {sorted(unknown)} (known: {sorted(names)})")
-    try:
-        return cls(**d)
-    except TypeError as err:
-        raise ParameterError(f"{where}: {err}") from None
+    missing = [f.name for f in fields(cls) if f.name not in d and f.default is MISSING and f.default_factory is MISSING]
+    if missing:
+        raise ParameterError(f"{where}{'' if kinds is None else f' ({cls.kind})'} needs {', '.join(missing)}")
+    return cls(**d)
 
 
 def from_dict(d: dict) -> Scenario:
@@ -672,6 +676,8 @@ def from_dict(d: dict) -> Scenario:
             raise ParameterError(f"the scenario needs [{key}]" if key != "boom" else "the scenario needs [[boom]] tables")
     booms = []
     for i, b in enumerate(d["boom"] if isinstance(d["boom"], list) else [d["boom"]]):
+        if not isinstance(b, dict):
+            raise ParameterError(f"boom[{i}] must be a [[boom]] table, got {b!r}")
         b = dict(b)
         if isinstance(b.get("drive"), list):   # drives in parallel: [[boom.drive]] tables
             b["drive"] = tuple(_table(None, x, f"boom[{i}].drive[{j}]", DRIVES) for j, x in enumerate(b["drive"]))
@@ -686,11 +692,14 @@ def from_dict(d: dict) -> Scenario:
 
 
 def loads(text: str, source: str | None = None) -> Scenario:
-    """The scenario of TOML ``text``; ``source``: where it came from, named in a syntax error."""
+    """The scenario of TOML ``text``; ``source``: where it came from, named in every error."""
+    where = f"{source}: " if source else ""
     try:
         return from_dict(tomllib.loads(text))
     except tomllib.TOMLDecodeError as err:
-        raise ParameterError(f"{source + ': ' if source else ''}not a TOML file: {err}") from None
+        raise ParameterError(f"{where}not a TOML file: {err}") from None
+    except ParameterError as err:
+        raise ParameterError(f"{where}{err}") from None
 
 
 def read(path) -> Scenario:

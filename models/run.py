@@ -345,7 +345,7 @@ def latch(model: A.Model, q, v, settings_, booms=None):
         model.set_locked(b, True)
     if not any(isinstance(b.boom.latch, S.RigidLatch) for b in booms):
         return v, 0.0
-    Ct = model.mbs.ComputeLinearizedSystem(settings_, returnConstraintJacobian=True)[3]
+    Ct = linearized(model, settings_, returnConstraintJacobian=True)[3]
     G = np.asarray(Ct).T
     G = G[np.abs(G).sum(axis=1) > 0]          # JointGeneric keeps rows for its free axes
     M = mass_matrix(model)
@@ -447,7 +447,7 @@ dt omega_max = 2.13 and ran at 1.91."""
 def verlet_dt_limit(model: A.Model) -> float:
     """The largest step velocity Verlet may take on ``model`` (VERLET_SAFETY / omega_max, the top
     frequency of the system linearised at its current state)."""
-    M, K = (np.asarray(x) for x in model.mbs.ComputeLinearizedSystem(settings(1.0, 0.0, 1.0, 0.8))[:2])
+    M, K = (np.asarray(x) for x in linearized(model, settings(1.0, 0.0, 1.0, 0.8))[:2])
     omega2 = np.abs(np.linalg.eigvals(np.linalg.solve(M, K)))
     return VERLET_SAFETY / math.sqrt(float(omega2.max()))
 
@@ -624,12 +624,24 @@ def _partial(err: RunFailure, stages, lockups, info, data, t, locked) -> RunFail
     return err
 
 
+def linearized(model: A.Model, settings_, **options):
+    """Exudyn's ComputeLinearizedSystem of the model (M, K, D, ...), which evaluates the drive
+    laws: a law that fails there (at t = 0 before the first step, say) is the ParameterError it
+    raised, not Exudyn's wrapped error with its traceback."""
+    try:
+        return model.mbs.ComputeLinearizedSystem(settings_, **options)
+    except Exception:
+        if model.law_error() is not None:
+            raise model.law_error() from None
+        raise
+
+
 def mass_matrix(model: A.Model) -> csc_matrix:
     """The system's mass matrix, sparse: constant for these elements (cables, point masses, rigid
     hub), a few nonzeros per row.  Sparse products and LU instead of dense ones: a dense 275 x 275
     solve took 1-2 ms on one thread but 0.2-0.5 s under multithreaded BLAS on a loaded 2-core machine
     (measured; bench/bench_scenarios.py), and V M over all samples is 30x fewer operations."""
-    return csc_matrix(np.asarray(model.mbs.ComputeLinearizedSystem(settings(1.0, 0.0, 1.0, 0.8))[0]))
+    return csc_matrix(np.asarray(linearized(model, settings(1.0, 0.0, 1.0, 0.8))[0]))
 
 
 # --- the memo's case on top of the staged run ---------------------------------------------------

@@ -89,6 +89,14 @@ def test_toml_errors_name_the_key():
         S.loads(text.replace('kind = "free"', 'kind = "floating"'))
     with pytest.raises(ParameterError, match="TOML"):
         S.loads("[hub\nkind = 1")
+    with pytest.raises(ParameterError, match=r"^tri\.toml: boom\[0\]\.drive must be a table"):
+        S.loads(text.replace("[boom.drive]", "drive = 'spring'\n[boom.junk]", 1), source="tri.toml")
+    with pytest.raises(ParameterError, match=r"^tri\.toml: boom\[0\] needs EI$"):
+        S.loads(text.replace("EI = 1.0\n", "", 1), source="tri.toml")
+    with pytest.raises(ParameterError, match=r"^tri\.toml: hub \(free\) needs inertia$"):
+        S.loads(text.replace("inertia = 0.3\n", "", 1), source="tri.toml")
+    with pytest.raises(ParameterError, match=r"^tri\.toml: boom\[1\]\.EI must be > 0"):
+        S.loads(text.replace("EI = 1.0", "EI = -1.0", 2).replace("EI = -1.0", "EI = 1.0", 1), source="tri.toml")
     with pytest.raises(ParameterError, match="Python function"):
         S.dumps(S.Scenario(hub=S.FixedHub(), booms=(boom(drive=S.LawDrive(lambda th, thd, t: 1.0)),), end=S.End(1)))
 
@@ -98,6 +106,21 @@ def test_a_law_that_turns_complex_names_itself():
                     end=S.End(5.0, event="all-locked"))
     with pytest.raises(ParameterError, match=r"boom\[0\]\.drive\.law = '0\.5\*\(pi/2 - theta\)\*\*1\.5' failed at theta"):
         run.run_stages(A.assemble(sc), dt=5e-3)
+
+
+@pytest.mark.parametrize("law, message", [
+    ("sqrt(-1.0 - theta)", r"law = 'sqrt\(-1\.0 - theta\)' failed at theta = 0: ValueError"),   # only what it reads
+    (lambda theta, theta_dot, t: math.nan, r"law = <lambda> is nan at theta = 0, theta_dot = 0, t = 0$"),
+    (lambda x: 1.0, r"law = <lambda> failed at .*TypeError"),
+])
+def test_a_law_that_fails_at_the_start_names_itself(law, message):
+    """Before the first step (the start accelerations evaluate the law through Exudyn's
+    linearisation, not its solver) the law's own error, not Exudyn's wrapped one."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    sc = S.Scenario(hub=S.FixedHub(), booms=(boom(drive=S.LawDrive(law)),), end=S.End(1.0), solver=S.Solver(dt=1e-2))
+    with pytest.raises(ParameterError, match=r"^boom\[0\]\.drive\." + message):
+        simulate_scenario(sc)
 
 
 # --- the memo's case is one scenario ------------------------------------------------------------
