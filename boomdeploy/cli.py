@@ -225,6 +225,8 @@ def _simulate(args) -> int:
     sc = read(args.file)
     if args.every is not None:
         positive("--every", args.every)
+        if not args.out:
+            raise ParameterError("--every thins the histories written to --out: give --out DIR too")
     if args.out:
         from .compare.files import check_folder
 

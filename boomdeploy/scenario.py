@@ -110,7 +110,8 @@ def _vector(name, value, unit=False):
         n = math.hypot(x, y)
         if n == 0:
             raise ParameterError(f"{name} must be a nonzero vector, got {value!r}")
-        x, y = x / n, y / n
+        if abs(n - 1.0) > 4 * np.finfo(float).eps:   # a unit vector already stays as it is: normalising
+            x, y = x / n, y / n                        # again moves its last bit (a TOML round trip did)
     return (x, y)
 
 

@@ -172,7 +172,7 @@ def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
     if model.law_error() is not None:   # a drive law that failed inside Exudyn: bad input, named
         raise model.law_error()
     if not ok:
-        raise RunFailure(Failure.SOLVER, f"Exudyn solver failed at tau = {model.mbs.systemData.GetTime():.6g}: "
+        raise RunFailure(Failure.SOLVER, f"Exudyn solver failed at t = {model.mbs.systemData.GetTime():.6g}: "
                                          f"{solver.GetErrorString()}".strip())
 
 
@@ -218,9 +218,9 @@ class StepWatch:
             model.mbs.SetPostStepUserFunction(0)
 
     def stopped_at(self) -> str:
-        """Where a wall-clock stop happened: the last step's tau (from the post-step function,
-        not Exudyn's system time) and the seconds spent."""
-        return (f"wall-clock limit reached at tau = {self.t_last:.6g} (step {self.dtau:.3g}) after "
+        """Where a wall-clock stop happened: the last step's time t (tau in the memo's case; from the
+        post-step function, not Exudyn's system time) and the seconds spent."""
+        return (f"wall-clock limit reached at t = {self.t_last:.6g} (step {self.dtau:.3g}) after "
                 f"{time.perf_counter() - self.start:.0f} s")
 
 

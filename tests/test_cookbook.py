@@ -75,6 +75,8 @@ def test_every_thins_the_written_histories_and_keeps_each_lock_up(capsys, tmp_pa
         assert len(at) == 2 and stage[at[1]] == stage[at[0]] + 1
     assert main(["simulate", str(EXAMPLES / "unequal_booms.toml"), "--every", "-1"]) == 2
     assert "--every must be > 0" in capsys.readouterr().err
+    assert main(["simulate", str(EXAMPLES / "unequal_booms.toml"), "--every", "0.1"]) == 2   # nothing to thin
+    assert "give --out DIR" in capsys.readouterr().err
 
 
 def test_constant_torque_drive_with_a_damped_latch_in_si():

@@ -79,6 +79,8 @@ def test_toml_round_trip(tmp_path):
     assert back == sc
     assert S.loads(S.dumps(memo_scenario(Case(k=0.5, m_R=2.0), full=True))) == memo_scenario(Case(k=0.5, m_R=2.0),
                                                                                                full=True)
+    guided = S.Scenario(hub=S.GuidedHub(1.0, direction=(1.0, 1.0)), booms=(boom(direction=(3.0, -1.0)),), end=S.End(1))
+    assert S.loads(S.dumps(guided)) == guided                          # a normalised direction, exactly
 
 
 def test_toml_errors_name_the_key():
@@ -297,14 +299,15 @@ def test_free_hub_angular_momentum_converges_with_the_step(monkeypatch):
 def test_free_hub_without_dampers_energy_drift_converges():
     """Unequal booms on a free hub, spring and torque drives, no dampers, no algorithmic
     dissipation (rho_inf = 1): kinetic + strain + spring energy - the torque drive's work, after
-    the first step (whose own error is the start accelerations'), drifts with generalized-alpha
-    until the first lock-up by 8.7e-3, 4.1e-3, 1.4e-3 at dt = 2e-3, 1e-3, 5e-4 (of a kinetic
+    the first step (whose own loss, 1.2e-2, 3.8e-3, 1.0e-3, 2.6e-4 at dt = 2e-3 ... 2.5e-4, is the
+    start accelerations': second order), drifts with generalized-alpha
+    until t = 0.8 (before the first lock-up) by 8.1e-3, 4.0e-3, 1.4e-3 at dt = 2e-3, 1e-3, 5e-4 (of a kinetic
     energy ~4): the integrator's error, between first and second order at these steps.  Velocity
     Verlet keeps it without drift (next test)."""
     from boomdeploy.models.outputs import simulate_scenario
 
     sc = unequal_on_free_hub()
-    drift = []
+    drift, first = [], []
     for dt in (2e-3, 1e-3):
         r = simulate_scenario(S.Scenario(hub=sc.hub, booms=sc.booms, end=S.End(0.8),
                                          solver=S.Solver(dt=dt, spectral_radius=1.0)))
@@ -313,7 +316,9 @@ def test_free_hub_without_dampers_energy_drift_converges():
         work = sc.booms[2].drive.torque * s["theta[2]"]
         E = s["kinetic_energy"] + s["strain_energy"] + s["spring_energy"] - work
         drift.append(np.max(np.abs(E[2:] - E[2])) / np.max(s["kinetic_energy"]))
+        first.append(abs(E[1] - E[0]) / np.max(s["kinetic_energy"]))
     assert drift[1] < 0.6 * drift[0] and drift[1] < 1e-2
+    assert first[1] < 0.4 * first[0]          # the start's own error (1.2e-2, 3.8e-3): second order
 
 
 def test_prescribed_hub_at_constant_velocity_carries_the_boom_undeformed():
