@@ -29,6 +29,7 @@ def histories(result, names, ax=None, nondimensional: bool = False):
     for x in result.lockups:
         ax.axvline(x.time / k, color="0.6", lw=0.8, ls=":")
     ax.set_xlabel("t / time scale" if nondimensional else "t")
+    ax.set_ylabel(names[0] if len(names) == 1 else ", ".join(names))
     ax.legend()
     return ax
 
