@@ -231,17 +231,16 @@ def _simulate(args) -> int:
         from .compare.files import check_folder
 
         check_folder("--out", args.out)
+    from .compare.files import scenario_record, write_scenario
     from .models.outputs import simulate_scenario   # Exudyn only once the command runs
-
-    from . import provenance
-    from .scenario import to_dict
 
     result = simulate_scenario(sc)
     # what made it: the scenario itself (its TOML table, so a lost or edited file does not lose
     # it) and the versions, in the printed JSON and in both files
-    summary = {**result.summary(args.nondimensional), "parameters": to_dict(sc), "provenance": provenance.stamp()}
+    summary = scenario_record(result, args.nondimensional)
     if args.out:
-        _write_scenario_result(result, summary, args)
+        write_scenario(result, os.path.join(args.out, os.path.splitext(os.path.basename(args.file))[0]),
+                       nondimensional=args.nondimensional, every=args.every, label=os.path.basename(args.file))
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -257,27 +256,6 @@ def _simulate(args) -> int:
                       f"{o['final']:>14.6g}")
     return EXIT[summary["status"]]
 
-
-def _write_scenario_result(result, summary, args) -> None:
-    """FILE.csv (histories after two comment lines: provenance, the scenario's parameters) and
-    FILE.json (the summary, which carries both) in --out."""
-    import csv
-    import io
-
-    from .compare.files import atomic_write
-
-    base = os.path.join(args.out, os.path.splitext(os.path.basename(args.file))[0])
-    if args.every is not None:   # --every is in the t column's unit
-        result = result.sampled(args.every * (result.scenario.scales.time if args.nondimensional else 1.0))
-    cols = result.columns(args.nondimensional)
-    text = io.StringIO()
-    text.write(f"# boomdeploy simulate {os.path.basename(args.file)}: {json.dumps(summary['provenance'])}\n")
-    text.write(f"# parameters: {json.dumps(summary['parameters'])}\n")
-    w = csv.writer(text)
-    w.writerow(cols)
-    w.writerows(zip(*(c.tolist() for c in cols.values())))
-    atomic_write(base + ".csv", text.getvalue())
-    atomic_write(base + ".json", json.dumps(summary, indent=2))
 
 def _describe(engine) -> dict:
     from .compare.plugins import describe

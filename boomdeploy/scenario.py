@@ -712,18 +712,22 @@ def read(path) -> Scenario:
     return loads(text, source=str(path))
 
 
-def to_dict(s: Scenario) -> dict:
+def to_dict(s: Scenario, name_functions: bool = False) -> dict:
     """The TOML dictionary of a scenario (expressions as their strings; a Python function has no
-    TOML form: ParameterError)."""
+    TOML form: ParameterError, or with ``name_functions`` a record ``{"python_function": name}``
+    that says what ran but cannot be read back)."""
     def table(obj, where):
         out = {"kind": obj.kind} if hasattr(type(obj), "kind") else {}
         for f in fields(obj):
             value = getattr(obj, f.name)
             if isinstance(value, Expression):
-                if not isinstance(value.source, str):
+                if isinstance(value.source, str):
+                    value = value.source
+                elif name_functions:
+                    value = {"python_function": getattr(value.source, "__qualname__", repr(value.source))}
+                else:
                     raise ParameterError(f"{where}.{f.name} is a Python function: it has no TOML form "
                                          "(write it as an expression string)")
-                value = value.source
             elif hasattr(value, "check"):
                 value = table(value, f"{where}.{f.name}")
             elif isinstance(value, tuple) and value and hasattr(value[0], "check"):

@@ -115,3 +115,36 @@ def write_table(path: Path, rows: list[dict], meta: dict, title: str = "boomdepl
     else:
         raise ValueError(f"table files end in .csv or .md, got {path.name}")
     return path
+
+
+def scenario_record(result, nondimensional: bool = False) -> dict:
+    """What ``boomdeploy simulate --json`` prints: a scenario's summary (ScenarioResult.summary)
+    with what made it, the scenario itself as its TOML table (``parameters``; a Python function
+    law by its name, scenario.to_dict) and the provenance stamp."""
+    from ..scenario import to_dict
+
+    return {**result.summary(nondimensional), "parameters": to_dict(result.scenario, name_functions=True),
+            "provenance": stamp()}
+
+
+def write_scenario(result, base, *, nondimensional: bool = False, every: float | None = None,
+                   label: str | None = None) -> tuple[Path, Path]:
+    """A scenario's run as BASE.csv (its histories after two comment lines: the provenance stamp
+    and the scenario's parameters) and BASE.json (``scenario_record``); returns both paths.
+    every: one CSV row per interval (in the t column's unit, ScenarioResult.sampled), the
+    summary still from every step; label: what the provenance line names (default BASE's name)."""
+    base = Path(base)
+    record = scenario_record(result, nondimensional)
+    if every is not None:
+        result = result.sampled(every * (result.scenario.scales.time if nondimensional else 1.0))
+    cols = result.columns(nondimensional)
+    text = io.StringIO()
+    text.write(f"# boomdeploy simulate {label or base.name}: {json.dumps(record['provenance'])}\n")
+    text.write(f"# parameters: {json.dumps(record['parameters'])}\n")
+    w = csv.writer(text)
+    w.writerow(cols)
+    w.writerows(zip(*(c.tolist() for c in cols.values())))
+    paths = base.with_name(base.name + ".csv"), base.with_name(base.name + ".json")
+    atomic_write(paths[0], text.getvalue())
+    atomic_write(paths[1], json.dumps(record, indent=2))
+    return paths

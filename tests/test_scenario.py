@@ -125,6 +125,29 @@ def test_a_law_that_fails_at_the_start_names_itself(law, message):
         simulate_scenario(sc)
 
 
+def test_a_run_is_saved_from_python_with_what_made_it(tmp_path):
+    """compare.files.write_scenario: what `simulate --out` writes, from the API; a Python law is
+    recorded by its name (it has no TOML form), an expression by its text."""
+    import json
+
+    from boomdeploy.compare.files import write_scenario
+    from boomdeploy.models.outputs import simulate_scenario
+
+    def push(theta, theta_dot, t):
+        return 1.0 - theta
+
+    sc = S.Scenario(hub=S.FixedHub(), booms=(boom(drive=S.LawDrive(push), latch=S.NoLatch()),), end=S.End(0.2),
+                    solver=S.Solver(dt=1e-2))
+    r = simulate_scenario(sc)
+    csv_path, json_path = write_scenario(r, tmp_path / "run", every=0.05)
+    record = json.loads(json_path.read_text())
+    assert record["parameters"]["boom"][0]["drive"]["law"] == {"python_function": push.__qualname__}
+    assert record["provenance"]["boomdeploy"] and record["outputs"] == r.summary()["outputs"]
+    lines = csv_path.read_text().splitlines()
+    assert lines[0].startswith("# boomdeploy simulate run: {") and lines[1].startswith("# parameters: {")
+    assert lines[2].startswith("t,stage,hub_x") and len(lines) - 3 == len(r.sampled(0.05).t) < len(r.t)
+
+
 # --- the memo's case is one scenario ------------------------------------------------------------
 
 def memo_half_by_hand(case, n_el):
