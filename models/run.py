@@ -152,6 +152,12 @@ def _console(on: bool):
         exu.config.printToConsole = before
 
 
+def time_word(model: A.Model) -> str:
+    """The name of the model's time in messages: the memo's tau for its case, else t (the
+    scenario's own time unit)."""
+    return "tau" if model.spec is not None else "t"
+
+
 def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
     """Run Exudyn's solver (implicit, or explicit as ``settings`` chose); RunFailure(SOLVER) when it breaks down, KeyboardInterrupt
     after it when Ctrl-C came during it (``sigint``: the count a post-step function reads)."""
@@ -172,8 +178,8 @@ def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
     if model.law_error() is not None:   # a drive law that failed inside Exudyn: bad input, named
         raise model.law_error()
     if not ok:
-        raise RunFailure(Failure.SOLVER, f"Exudyn solver failed at t = {model.mbs.systemData.GetTime():.6g}: "
-                                         f"{solver.GetErrorString()}".strip())
+        raise RunFailure(Failure.SOLVER, f"Exudyn solver failed at {time_word(model)} = "
+                                         f"{model.mbs.systemData.GetTime():.6g}: {solver.GetErrorString()}".strip())
 
 
 class StepWatch:
@@ -187,7 +193,7 @@ class StepWatch:
     def __init__(self, model, dtau, tau1, deadline, go_on=None, on_step=None, restart=False):
         self.sd, self.dtau, self.tau1, self.deadline, self.go_on, self.on_step = \
             model.mbs.systemData, dtau, tau1, deadline, go_on, on_step
-        self.restart = restart
+        self.restart, self.time_word = restart, time_word(model)
         self.t_last, self.reduced, self.timeout, self.user_stop = None, 0, False, False
         self.sigint, self.start = Sigint(), time.perf_counter()
 
@@ -218,9 +224,9 @@ class StepWatch:
             model.mbs.SetPostStepUserFunction(0)
 
     def stopped_at(self) -> str:
-        """Where a wall-clock stop happened: the last step's time t (tau in the memo's case; from the
-        post-step function, not Exudyn's system time) and the seconds spent."""
-        return (f"wall-clock limit reached at t = {self.t_last:.6g} (step {self.dtau:.3g}) after "
+        """Where a wall-clock stop happened: the last step's time (``time_word``; from the post-step
+        function, not Exudyn's system time) and the seconds spent."""
+        return (f"wall-clock limit reached at {self.time_word} = {self.t_last:.6g} (step {self.dtau:.3g}) after "
                 f"{time.perf_counter() - self.start:.0f} s")
 
 
