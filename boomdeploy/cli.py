@@ -234,13 +234,17 @@ def _simulate(args) -> int:
     from .compare.files import scenario_record, write_scenario
     from .models.outputs import simulate_scenario   # Exudyn only once the command runs
 
-    result = simulate_scenario(sc)
+    try:
+        result = simulate_scenario(sc)
+    except ParameterError as err:    # a law or hub motion that failed in the run: its file too
+        raise ParameterError(f"{args.file}: {err}") from None
     # what made it: the scenario itself (its TOML table, so a lost or edited file does not lose
     # it) and the versions, in the printed JSON and in both files
     summary = scenario_record(result, args.nondimensional)
     if args.out:
         write_scenario(result, os.path.join(args.out, os.path.splitext(os.path.basename(args.file))[0]),
-                       nondimensional=args.nondimensional, every=args.every, label=os.path.basename(args.file))
+                       nondimensional=args.nondimensional, every=args.every,
+                       label=f"simulate {os.path.basename(args.file)}")
     if args.json:
         print(json.dumps(summary, indent=2))
     else:

@@ -72,6 +72,8 @@ class Expression:
                 out = self.source(*values)
             else:
                 out = eval(self._code, {"__builtins__": {}, **NAMES}, dict(zip(self.variables, values)))
+            if isinstance(out, (str, bytes)):   # float("1") would take text for a number
+                raise TypeError(f"it returned text, {out!r}, not a number")
             x = float(out)
         except Exception as err:   # a law's own failure: name the law and where it was evaluated
             at = self._at(values)
@@ -612,6 +614,8 @@ class Scenario:
         return self.solver.dt if self.solver.dt is not None else self.end.time / 2000
 
     def __post_init__(self):
+        if not isinstance(self.name, str):
+            raise ParameterError(f"name must be a string, got {self.name!r}")
         if type(self.hub) not in HUBS.values():
             raise ParameterError(f"hub must be one of {', '.join(c.__name__ for c in HUBS.values())}, got {self.hub!r}")
         self.hub.check()
@@ -642,6 +646,9 @@ class Scenario:
                                          "a rigid latch cannot engage: use a SpringLatch or NoLatch")
         if self.dt >= self.end.time:
             raise ParameterError(f"solver.dt must be < end.time = {self.end.time:g}, got {self.dt:g}")
+        if self.end.event is not None and all(b.clamped or b.free for b in booms):
+            raise ParameterError(f"end.event = {self.end.event!r} waits for a lock-up, and no boom can lock (each is "
+                                 "clamped, lock angle 0, or free, lock angle pi): leave the event out")
 
 
 # --- TOML -------------------------------------------------------------------------------------

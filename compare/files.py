@@ -132,14 +132,15 @@ def write_scenario(result, base, *, nondimensional: bool = False, every: float |
     """A scenario's run as BASE.csv (its histories after two comment lines: the provenance stamp
     and the scenario's parameters) and BASE.json (``scenario_record``); returns both paths.
     every: one CSV row per interval (in the t column's unit, ScenarioResult.sampled), the
-    summary still from every step; label: what the provenance line names (default BASE's name)."""
+    summary still from every step; label: what made the file, on the provenance line (default
+    "write_scenario NAME"; the CLI's "simulate FILE.toml")."""
     base = Path(base)
     record = scenario_record(result, nondimensional)
     if every is not None:
         result = result.sampled(every * (result.scenario.scales.time if nondimensional else 1.0))
     cols = result.columns(nondimensional)
     text = io.StringIO()
-    text.write(f"# boomdeploy simulate {label or base.name}: {json.dumps(record['provenance'])}\n")
+    text.write(f"# boomdeploy {label or 'write_scenario ' + base.name}: {json.dumps(record['provenance'])}\n")
     text.write(f"# parameters: {json.dumps(record['parameters'])}\n")
     w = csv.writer(text)
     w.writerow(cols)

@@ -165,6 +165,20 @@ def root_angle(b: BoomItems, root, root_t, hub, hub_t):
     return theta, theta_dot
 
 
+def past_lock(theta, lock):
+    """theta - lock taken onto [-3 pi/2, pi/2): >= 0 once theta (in (-pi, pi]) has reached the
+    lock angle, and continuous through it even where theta wraps at pi on the way (a lock angle
+    near pi: theta - lock jumps by -2 pi there, and a step that crossed both was never seen).
+    The cut at lock + pi/2 lies beyond the lock, so the motion meets it only after locking.  Where
+    theta - lock is already in the interval (every theta in (-pi, pi] for lock = pi/2 but pi) it
+    is returned unchanged, bit for bit.  Arrays too."""
+    if np.ndim(theta) == 0:        # the once-per-step test: plain floats
+        g = float(theta) - lock
+        return g - 2 * math.pi if g >= math.pi / 2 else g + 2 * math.pi if g < -1.5 * math.pi else g
+    g = np.asarray(theta, dtype=float) - lock
+    return np.where(g >= math.pi / 2, g - 2 * math.pi, np.where(g < -1.5 * math.pi, g + 2 * math.pi, g))
+
+
 def tip_deflection(b: BoomItems, root, tip, theta, hub) -> float:
     """The memo's w of boom b (not over L): (r_tip - r_root) . e2, e2 the normal of the root
     tangent e1 (memo eqs A4-A5), positive when the tip lags behind the root's rotation."""
@@ -187,6 +201,7 @@ class Model:
     hub_node: int | None     # None: fixed hub (ground)
     hub_sensors: dict        # "pose", "rate" -> sensor numbers (empty for a fixed hub)
     spec: object = None
+    hub_motion: tuple = ()   # a prescribed hub's HubMotion per coordinate (x, y, angle)
 
     @property
     def boom(self) -> BoomItems:
@@ -248,11 +263,10 @@ class Model:
             self.set_locked(b, locked or b.boom.clamped)
 
     def law_error(self) -> ParameterError | None:
-        """The first error a drive law raised inside Exudyn (None: none)."""
-        for b in self.booms:
-            for law in b.laws:
-                if law.error is not None:
-                    return law.error
+        """The first error a drive law or a prescribed hub motion raised inside Exudyn (None: none)."""
+        for law in (*self.hub_motion, *(law for b in self.booms for law in b.laws)):
+            if law.error is not None:
+                return law.error
         return None
 
 
@@ -266,6 +280,7 @@ def assemble(sc: S.Scenario, spec=None) -> Model:
     ground_coord = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
     hub = sc.hub
     L_max = max(b.length for b in sc.booms)
+    hub_motion = ()
 
     def fix(marker, **kw):
         mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, marker], **kw))
@@ -296,8 +311,9 @@ def assemble(sc: S.Scenario, spec=None) -> Model:
                 mbs.AddObject(CoordinateConstraint(markerNumbers=[hub_coords[1], hub_coords[0]], factor1=d[1] / d[0]))
             fix(hub_coords[2])
         elif isinstance(hub, S.PrescribedHub):
-            for c, f in zip(hub_coords, (hub.x, hub.y, hub.angle)):
-                fix(c, offsetUserFunction=_offset(f))
+            hub_motion = tuple(HubMotion(f) for f in (hub.x, hub.y, hub.angle))
+            for c, f in zip(hub_coords, hub_motion):
+                fix(c, offsetUserFunction=f)
     start = start_pose(hub)
     booms = [_add_boom(mbs, i, b, start, hub, hub_body, hub_coords, hub_rigid, ground, sc.solver.explicit)
              for i, b in enumerate(sc.booms)]
@@ -307,17 +323,28 @@ def assemble(sc: S.Scenario, spec=None) -> Model:
     mbs.Assemble()
     for b in booms:
         b.ltg = [np.asarray(mbs.systemData.GetNodeLTGODE2(n)) for n in b.nodes]
-    return Model(scenario=sc, SC=SC, mbs=mbs, booms=booms, hub_node=hub_node, hub_sensors=hub_sensors, spec=spec)
+    return Model(scenario=sc, SC=SC, mbs=mbs, booms=booms, hub_node=hub_node, hub_sensors=hub_sensors, spec=spec,
+                 hub_motion=hub_motion)
 
 
 def _sensor(mbs, item, **kw):
     return mbs.AddSensor(item(storeInternal=True, writeToFile=False, **kw))
 
 
-def _offset(f):
-    def offset(mbs, t, itemNumber, lOffset):
-        return f(t)
-    return offset
+class HubMotion:
+    """One coordinate of a prescribed hub, f(t), as Exudyn's offset user function.  As for a
+    LawCall, an error of its expression (a ParameterError naming it) is kept in ``error`` and
+    raised by the runner once Exudyn returns, instead of Exudyn's wrapped traceback."""
+
+    def __init__(self, f):
+        self.f, self.error = f, None
+
+    def __call__(self, mbs, t, itemNumber, lOffset):
+        try:
+            return self.f(t)
+        except ParameterError as err:
+            self.error = self.error or err
+            raise
 
 
 def start_pose(hub):

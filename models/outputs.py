@@ -101,7 +101,7 @@ def spring_energy(b: A.BoomItems, theta, locked) -> np.ndarray:
     potentials (spring, stop) before lock-up (or with NoLatch), the spring latch after it."""
     drive, latch = b.boom.drive_potential(theta), np.zeros(len(theta))
     if isinstance(b.boom.latch, S.SpringLatch):
-        latch = 0.5 * b.boom.latch.stiffness * (theta - b.boom.lock_angle) ** 2
+        latch = 0.5 * b.boom.latch.stiffness * A.past_lock(theta, b.boom.lock_angle) ** 2
     on = ~locked | isinstance(b.boom.latch, S.NoLatch)
     return np.where(on, drive, latch)
 

@@ -275,8 +275,9 @@ def _state(model, configuration):
 
 
 def _gap(model: A.Model, booms, q, v) -> float:
-    """max over ``booms`` of theta - lock_angle: >= 0 once one of them has reached its lock."""
-    return max(model.root_angle(b, q, v)[0] - b.boom.lock_angle for b in booms)
+    """max over ``booms`` of theta - lock_angle (assembly.past_lock): >= 0 once one of them has
+    reached its lock."""
+    return max(A.past_lock(model.root_angle(b, q, v)[0], b.boom.lock_angle) for b in booms)
 
 
 def _crossing_test(model: A.Model, booms):
@@ -293,7 +294,7 @@ def _crossing_test(model: A.Model, booms):
         for ix, iy, rx, ry, b in rows:
             sx, sy = rx + q[ix], ry + q[iy]
             d = A.turned(b.direction, phi)
-            if b.sense * math.atan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy) - b.boom.lock_angle >= 0:
+            if A.past_lock(b.sense * math.atan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy), b.boom.lock_angle) >= 0:
                 return True
         return False
 
@@ -576,14 +577,14 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
         t_lock = t_n + h_star
         if states is not None:
             states[-1] = (len(stages), t_lock, q, v)
-        now = [b for b in waiting if model.root_angle(b, q, v)[0] >= b.boom.lock_angle - SIMULTANEOUS]
+        now = [b for b in waiting if A.past_lock(model.root_angle(b, q, v)[0], b.boom.lock_angle) >= -SIMULTANEOUS]
         data = _append(model, data, t_lock, q, v)
         stages.append(Stage(t, t_lock, frozenset(locked), data))
         for b in now:
             theta, theta_dot = model.root_angle(b, q, v)
             lockups.append(LockUp(boom=b.index, time=t_lock, theta_dot=theta_dot,
                                   w=model.tip_deflection(b, q, theta)))
-            info.setdefault("lockup_residual", theta - b.boom.lock_angle)
+            info.setdefault("lockup_residual", A.past_lock(theta, b.boom.lock_angle))
             info.setdefault("lockup_last_step", h_star)
             try:
                 check_lock_rate(theta_dot, _LOCK_RESOLUTION, f"boom {b.index}'s lock angle {b.boom.lock_angle:.6g}")

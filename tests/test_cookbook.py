@@ -126,6 +126,12 @@ def test_simulate_errors_are_one_line(capsys, tmp_path):
     assert err.count("\n") == 1 and "boom[1].tip_mass" in err
     assert main(["simulate", str(tmp_path / "none.toml")]) == 2
     assert "cannot read" in capsys.readouterr().err
+    law = tmp_path / "law.toml"                          # a law that fails in the run, not on reading
+    law.write_text((EXAMPLES / "unequal_booms.toml").read_text().replace(
+        'drive = { kind = "spring", stiffness = 1.0, damping = 0.05 }', 'drive = { kind = "law", law = "sqrt(1.0 - theta)" }'))
+    assert main(["simulate", str(law)]) == 2
+    err = capsys.readouterr().err.splitlines()   # (pytest shows Exudyn's DeprecationWarnings too, one line each)
+    assert err[-1].startswith(f"boomdeploy: error: {law}: boom[0].drive.law = 'sqrt(1.0 - theta)' failed at theta = 1")
 
 
 def test_torque_into_a_stop_rests_in_it(capsys):

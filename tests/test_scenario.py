@@ -55,6 +55,8 @@ def test_bad_boom_names_the_field(make, name):
     (dict(booms=()), "booms"),
     (dict(end=S.End(0.0)), r"end\.time"),
     (dict(end=S.End(1.0, event="locked")), r"end\.event"),
+    (dict(end=S.End(1.0, event="all-locked"), booms=(boom(lock_angle=0.0), boom(lock_angle=math.pi))),
+     r"end\.event = 'all-locked' waits for a lock-up, and no boom can lock"),
 ])
 def test_bad_scenario_names_the_field(kw, name):
     args = dict(hub=S.FixedHub(), booms=(boom(),), end=S.End(1.0))
@@ -114,6 +116,7 @@ def test_a_law_that_turns_complex_names_itself():
     ("sqrt(-1.0 - theta)", r"law = 'sqrt\(-1\.0 - theta\)' failed at theta = 0: ValueError"),   # only what it reads
     (lambda theta, theta_dot, t: math.nan, r"law = <lambda> is nan at theta = 0, theta_dot = 0, t = 0$"),
     (lambda x: 1.0, r"law = <lambda> failed at .*TypeError"),
+    (lambda theta, theta_dot, t: "1", r"law = <lambda> failed at .*TypeError: it returned text, '1', not a number"),
 ])
 def test_a_law_that_fails_at_the_start_names_itself(law, message):
     """Before the first step (the start accelerations evaluate the law through Exudyn's
@@ -122,6 +125,17 @@ def test_a_law_that_fails_at_the_start_names_itself(law, message):
 
     sc = S.Scenario(hub=S.FixedHub(), booms=(boom(drive=S.LawDrive(law)),), end=S.End(1.0), solver=S.Solver(dt=1e-2))
     with pytest.raises(ParameterError, match=r"^boom\[0\]\.drive\." + message):
+        simulate_scenario(sc)
+
+
+def test_a_prescribed_hub_motion_that_fails_mid_run_names_itself():
+    """Its expression runs inside Exudyn's offset user function, as a drive law does in its torque
+    function: the same one-line ParameterError, not the solver's wrapped traceback."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    sc = S.Scenario(hub=S.PrescribedHub(angle="sqrt(1 - t)"), booms=(boom(lock_angle=0.0, drive=S.NoDrive()),),
+                    end=S.End(2.0), solver=S.Solver(dt=1e-2))
+    with pytest.raises(ParameterError, match=r"^hub\.angle = 'sqrt\(1 - t\)' failed at t = 1(\.0\d*)?: ValueError"):
         simulate_scenario(sc)
 
 
@@ -144,7 +158,7 @@ def test_a_run_is_saved_from_python_with_what_made_it(tmp_path):
     assert record["parameters"]["boom"][0]["drive"]["law"] == {"python_function": push.__qualname__}
     assert record["provenance"]["boomdeploy"] and record["outputs"] == r.summary()["outputs"]
     lines = csv_path.read_text().splitlines()
-    assert lines[0].startswith("# boomdeploy simulate run: {") and lines[1].startswith("# parameters: {")
+    assert lines[0].startswith("# boomdeploy write_scenario run: {") and lines[1].startswith("# parameters: {")
     assert lines[2].startswith("t,stage,hub_x") and len(lines) - 3 == len(r.sampled(0.05).t) < len(r.t)
 
 
