@@ -7,8 +7,8 @@ between the hub's rigid marker and the root node's rigid marker).
 Exudyn conventions used here (checked by tests/test_models.py and tests/test_scenario.py):
 - a ``MarkerNodeRigid`` on a ``NodePoint2DSlope1`` has the orientation of the slope vector,
   angle atan2(slope_y, slope_x);
-- ``ObjectConnectorTorsionalSpringDamper`` with ``rotationMarker0`` = the boom's lock direction
-  in the hub frame measures alpha, the root slope's angle from the lock direction, and applies
+- ``ObjectConnectorTorsionalSpringDamper`` from a hub marker whose frame (``localHT``) is the
+  boom's lock direction in the hub frame measures alpha, the root slope's angle from the lock direction, and applies
   the moment -stiffness (alpha - offset) - damping alpha_dot about +z to the root.  With
   theta = lock_angle + sense alpha, the spring T = kbar (neutral - theta) - c theta_dot in the
   theta sense is offset = sense (neutral - lock_angle); a user torque function returns
@@ -288,7 +288,6 @@ def assemble(sc: S.Scenario, spec=None) -> Model:
     if isinstance(hub, S.FixedHub):
         hub_node, hub_body = None, ground
         hub_coords = [ground_coord, ground_coord]
-        hub_rigid = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground))
     else:
         if isinstance(hub, S.FreeHub):
             mass, inertia = hub.mass, hub.inertia
@@ -300,7 +299,6 @@ def assemble(sc: S.Scenario, spec=None) -> Model:
         hub_node = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0]))
         hub_body = mbs.AddObject(ObjectRigidBody2D(nodeNumber=hub_node, mass=mass, inertia=inertia))
         hub_coords = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=c)) for c in (0, 1, 2)]
-        hub_rigid = mbs.AddMarker(MarkerNodeRigid(nodeNumber=hub_node))
         if isinstance(hub, S.GuidedHub):
             d = hub.direction
             if d[0] == 0.0 or d[1] == 0.0:   # along an axis: the other coordinate is fixed
@@ -315,7 +313,7 @@ def assemble(sc: S.Scenario, spec=None) -> Model:
             for c, f in zip(hub_coords, hub_motion):
                 fix(c, offsetUserFunction=f)
     start = start_pose(hub)
-    booms = [_add_boom(mbs, i, b, start, hub, hub_body, hub_coords, hub_rigid, ground, sc.solver.explicit)
+    booms = [_add_boom(mbs, i, b, start, hub, hub_body, hub_coords, ground, sc.solver.explicit)
              for i, b in enumerate(sc.booms)]
     hub_sensors = {} if hub_node is None else {
         name: _sensor(mbs, SensorNode, nodeNumber=hub_node, outputVariableType=o)
@@ -356,7 +354,7 @@ def start_pose(hub):
     return (np.array([f(0.0) for f in fs]), np.array([(f(h) - f(-h)) / (2 * h) for f in fs]))
 
 
-def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, hub_rigid, ground, explicit) -> BoomItems:
+def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, ground, explicit) -> BoomItems:
     (x0, y0, phi0), _ = start
     d = b.direction
     dw = turned(d, phi0)                      # start direction in the world
@@ -388,25 +386,28 @@ def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, hub_rigid
             mbs.AddObject(CoordinateConstraint(markerNumbers=[hub_coords[c], root_c]))
     root = mbs.AddMarker(MarkerNodeRigid(nodeNumber=nodes[0]))
     lock_dir = turned(d, b.lock_angle, b.sense)
-    R = frame(lock_dir)
+    # the lock direction as a frame on the hub: the drives' and the latch's marker 0 (Exudyn 1.12.244
+    # deprecates the connectors' rotationMarker0 for a marker with this localHT)
+    lock_frame = mbs.AddMarker(MarkerBodyRigid(bodyNumber=hub_body, localHT=exu.HT(rotation=frame(lock_dir),
+                                                                                translation=[0.0, 0.0, 0.0])))
     drives, laws = [], []
     for dr in b.drives:
         if isinstance(dr, S.SpringDrive):   # Exudyn's C++ connector
             drives.append(mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-                markerNumbers=[hub_rigid, root], rotationMarker0=R, stiffness=dr.stiffness, damping=dr.damping,
+                markerNumbers=[lock_frame, root], stiffness=dr.stiffness, damping=dr.damping,
                 offset=b.sense * (dr.relaxed(b.lock_angle) - b.lock_angle))))
         elif not isinstance(dr, S.NoDrive):  # torque, law, stop: the drive's torque_at in Python
             laws.append(LawCall(dr, b.lock_angle, b.sense))
             drives.append(mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-                markerNumbers=[hub_rigid, root], rotationMarker0=R, stiffness=0.0, damping=0.0,
+                markerNumbers=[lock_frame, root], stiffness=0.0, damping=0.0,
                 springTorqueUserFunction=laws[-1])))
     lock = None
     if isinstance(b.latch, S.RigidLatch):
-        lock = mbs.AddObject(ObjectJointGeneric(markerNumbers=[hub_rigid, root], rotationMarker0=R,
+        lock = mbs.AddObject(ObjectJointGeneric(markerNumbers=[lock_frame, root],
                                                 constrainedAxes=[0, 0, 0, 0, 0, 1], activeConnector=False))
     elif isinstance(b.latch, S.SpringLatch):
         lock = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-            markerNumbers=[hub_rigid, root], rotationMarker0=R, stiffness=b.latch.stiffness,
+            markerNumbers=[lock_frame, root], stiffness=b.latch.stiffness,
             damping=b.latch.damping, activeConnector=False))
     Out = exu.OutputVariableType
     sensors = {"root": _sensor(mbs, SensorNode, nodeNumber=nodes[0], outputVariableType=Out.Coordinates),
