@@ -172,7 +172,7 @@ def past_lock(theta, lock):
     The cut at lock + pi/2 lies beyond the lock, so the motion meets it only after locking.  Where
     theta - lock is already in the interval (every theta in (-pi, pi] for lock = pi/2 but pi) it
     is returned unchanged, bit for bit.  Arrays too."""
-    if np.ndim(theta) == 0:        # the once-per-step test: plain floats
+    if isinstance(theta, float) or np.ndim(theta) == 0:   # the once-per-step test: plain floats
         g = float(theta) - lock
         return g - 2 * math.pi if g >= math.pi / 2 else g + 2 * math.pi if g < -1.5 * math.pi else g
     g = np.asarray(theta, dtype=float) - lock

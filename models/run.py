@@ -290,10 +290,9 @@ def _crossing_test(model: A.Model, booms):
              b.refs[0][3], b) for b in booms]
 
     def crossed(q):
-        phi = 0.0 if hub is None else q[hub]
         for ix, iy, rx, ry, b in rows:
             sx, sy = rx + q[ix], ry + q[iy]
-            d = A.turned(b.direction, phi)
+            d = b.direction if hub is None else A.turned(b.direction, q[hub])
             if A.past_lock(b.sense * math.atan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy), b.boom.lock_angle) >= 0:
                 return True
         return False
@@ -528,9 +527,8 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
 
         crossed = _crossing_test(model, waiting)
 
-        def go_on(qn):
-            qn = np.asarray(qn)
-            if not np.all(np.abs(qn[tips]) < limits):
+        def go_on(qn):          # once per step: plain ndarray methods, not numpy's wrapper functions
+            if not (np.abs(qn[tips]) < limits).all():
                 state["blown"] = True
                 return False
             # Exudyn calls the post-step function once at the start of a solve too: that state is
