@@ -2,17 +2,17 @@
 
 Each boom = ``n_el`` ``ObjectANCFCable2D`` elements along its start direction, a point mass and
 rotary inertia on the tip node, a pin to the hub, its root drive and its latch (both connectors
-between the hub's rigid marker and the root node's rigid marker).
+between a hub marker framed on the boom's lock direction and the root node's rigid marker).
 
 Exudyn conventions used here (checked by tests/test_models.py and tests/test_scenario.py):
 - a ``MarkerNodeRigid`` on a ``NodePoint2DSlope1`` has the orientation of the slope vector,
   angle atan2(slope_y, slope_x);
 - ``ObjectConnectorTorsionalSpringDamper`` from a hub marker whose frame (``localHT``) is the
-  boom's lock direction in the hub frame measures alpha, the root slope's angle from the lock direction, and applies
-  the moment -stiffness (alpha - offset) - damping alpha_dot about +z to the root.  With
-  theta = lock_angle + sense alpha, the spring T = kbar (neutral - theta) - c theta_dot in the
-  theta sense is offset = sense (neutral - lock_angle); a user torque function returns
-  -sense T(theta, theta_dot, t);
+  boom's lock direction in the hub frame measures alpha, the root slope's angle from the lock
+  direction, and applies the moment -stiffness (alpha - offset) - damping alpha_dot about +z to
+  the root.  With theta = lock_angle + sense alpha, the spring T = kbar (neutral - theta) -
+  c theta_dot in the theta sense is offset = sense (neutral - lock_angle); a user torque
+  function returns -sense T(theta, theta_dot, t);
 - ``CoordinateConstraint`` holds factor1 q_m1 - q_m0 = offset(t).
 - the tip's rotary inertia J is a constant mass J on both tip slope coordinates: the kinetic
   energy J |slope'|^2 / 2 is J phi'^2 / 2 while the slope keeps unit length (an inextensible
