@@ -117,18 +117,16 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
         hub, hub_t = np.zeros((N, 3)), np.zeros((N, 3))
     else:
         i = model.node_indices(model.hub_node)
-        hub, hub_t = Q[:, i], V[:, i].copy()
+        hub, hub_t = Q[:, i], V[:, i]      # copies (i is an index array): kept when V's hub rows are zeroed
     massless = isinstance(model.scenario.hub, S.PrescribedHub)
     if massless:          # its body's mass only conditions the matrix (assembly.assemble): not counted
-        V = V.copy()
-        V[:, i] = 0.0
+        V[:, i] = 0.0     # (V is this function's own array: from here only the energy and momenta read these rows)
     MV = (M @ V.T).T   # M symmetric: rows of V M
     series = {"hub_x": hub[:, 0], "hub_y": hub[:, 1], "hub_angle": hub[:, 2],
               "kinetic_energy": 0.5 * np.einsum("ij,ij->i", MV, V)}
     # momenta u' M v for the rigid motions u: translation along x, y and rotation about the origin
     P_x, P_y, H = np.zeros(N), np.zeros(N), np.zeros(N)
     if model.hub_node is not None and not massless:
-        i = model.node_indices(model.hub_node)
         P_x, P_y = MV[:, i[0]].copy(), MV[:, i[1]].copy()
         H = -hub[:, 1] * MV[:, i[0]] + hub[:, 0] * MV[:, i[1]] + MV[:, i[2]]
     strain, spring = np.zeros(N), np.zeros(N)

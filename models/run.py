@@ -519,8 +519,11 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
     tips = np.array([model.node_indices(b.nodes[-1])[:2] for b in model.booms]).ravel()
     limits = np.repeat([_BLOW_UP * b.boom.length for b in model.booms], 2)
 
+    def pending():             # the booms still to lock (a free one never does)
+        return [b for b in model.booms if b.index not in locked and not b.boom.free]
+
     while True:
-        waiting = [b for b in model.booms if b.index not in locked and not b.boom.free]
+        waiting = pending()
         state = {"blown": False}
         if states is not None:
             states.append((len(stages), t, np.array(q), np.array(model.coordinates()[1])))
@@ -598,8 +601,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
         locked |= {b.index for b in now}
         model.set_initial(q, v_plus)
         t, from_rest, v = t_lock, False, v_plus
-        if end.event == "first-locked" or (end.event == "all-locked" and not [b for b in model.booms if b.index
-                                                                              not in locked and not b.boom.free]):
+        if end.event == "first-locked" or (end.event == "all-locked" and not pending()):
             ended, t_stop = "event", t_lock + end.after
             if end.after == 0:
                 break
