@@ -75,8 +75,8 @@ def test_torque_into_a_damped_stop_rests_where_stop_and_torque_balance():
 def test_a_lock_angle_near_pi_locks_on_time_and_pi_never_locks():
     """A stiff boom (J = 2 about its root) under a constant torque T = 1: theta = T t^2 / (2 J), so a
     rigid latch at 3.0 engages at t = sqrt(12), one just below pi at sqrt(4 lock) though its step
-    also crosses theta's wrap at pi.  At pi no lock-up is looked
-    for: the boom swings on past it and the run, with every boom done, is not a no-lockup."""
+    also crosses theta's wrap at pi.  At pi no lock-up is looked for: the boom swings on past it
+    and the run, with every boom done, is not a no-lockup."""
     def run(lock, end):
         b = S.Boom(length=1.0, EI=1e3, mass_per_length=3.0, tip_mass=1.0, EA=1e6, n_el=4,
                    drive=S.TorqueDrive(1.0), lock_angle=lock, latch=S.RigidLatch())
