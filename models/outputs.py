@@ -165,7 +165,11 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
 
 
 def _latch_moments(model: A.Model, run: R.Run, t: np.ndarray, stage: np.ndarray, series: dict) -> None:
-    """M_latch from the latch sensors of the stages in which each boom is locked."""
+    """M_latch: the moment the latch applies to the root in the sense of theta (M_root's sign:
+    the two agree but for the root element's discretisation), from the latch sensors of the
+    stages in which each boom is locked.  Exudyn's TorqueLocal is, for the rigid latch's joint,
+    its reaction on the root, and for a spring latch's connector the torque k alpha + c alpha'
+    that enters the root's equations with a minus sign (ODE2 left-hand side): hence the sign."""
     for k, st in enumerate(run.stages):
         for b in model.booms:
             if b.index not in st.locked or f"{b.index}.lock" not in st.data:
@@ -173,7 +177,8 @@ def _latch_moments(model: A.Model, run: R.Run, t: np.ndarray, stage: np.ndarray,
             torque = st.data[f"{b.index}.lock"]
             rows = np.flatnonzero(stage == k)
             n = min(len(rows), len(torque))
-            series[f"M_latch[{b.index}]"][rows[:n]] = b.sense * torque[:n, -1]
+            sign = -1.0 if isinstance(b.boom.latch, S.SpringLatch) else 1.0
+            series[f"M_latch[{b.index}]"][rows[:n]] = sign * b.sense * torque[:n, -1]
 
 
 def shapes(model: A.Model, states: list, at) -> tuple:

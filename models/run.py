@@ -579,7 +579,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
         if states is not None:
             states[-1] = (len(stages), t_lock, q, v)
         now = [b for b in waiting if A.past_lock(model.root_angle(b, q, v)[0], b.boom.lock_angle) >= -SIMULTANEOUS]
-        data = _append(model, data, t_lock, q, v)
+        data = _append(model, data, t_lock, q, v, solved=h_star > 0)
         stages.append(Stage(t, t_lock, frozenset(locked), data))
         for b in now:
             theta, theta_dot = model.root_angle(b, q, v)
@@ -608,9 +608,19 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
     return Run(stages=tuple(stages), lockups=tuple(lockups), ended=ended, info=info)
 
 
-def _append(model, data, t, q, v):
-    """The sensor rows of state (q, v) at t added to a stage's records (the located lock-up)."""
+def _append(model, data, t, q, v, solved: bool):
+    """The sensor rows of state (q, v) at t added to a stage's records (the located lock-up).
+    The latch torque and root curvature are not functions of (q, v) alone (a rigid latch's is a
+    constraint reaction): they are the last row of the last solve where that solve ended at the
+    located state (``solved``, locate's final step), else the stage's last row (h* = 0: the
+    located state is the start of the step, already recorded)."""
     out = dict(data)
+    for b in model.booms:
+        for name in ("lock", "curvature"):
+            key = f"{b.index}.{name}"
+            if key in data:
+                row = np.asarray(model.mbs.GetSensorStoredData(b.sensors[name])[-1]) if solved else data[key][-1]
+                out[key] = np.vstack([data[key], [t, *row[1:]]])
     hub, hub_t = model.hub_pose(q, v)
     if model.hub_node is not None:
         out["hub.pose"] = np.vstack([data["hub.pose"], [t, *hub]])

@@ -523,9 +523,10 @@ def test_a_step_too_coarse_for_the_first_mode_is_warned():
 
 
 def test_latch_moment_is_the_spring_latch_law_at_every_row():
-    """M_latch (the latch sensor, per row of the histories) equals the spring latch's law
-    k (theta - lock angle) + c theta_dot at the same row, for a torque-driven and a spring-driven
-    boom on a hub guided at 45 degrees; t repeats only at the lock-ups (before and after)."""
+    """M_latch (the latch sensor, per row of the histories) is the moment the spring latch
+    applies to the root, -k (theta - lock angle) - c theta_dot (it had the opposite sign), at
+    the same row, for a torque-driven and a spring-driven boom on a hub guided at 45 degrees;
+    t repeats only at the lock-ups (before and after)."""
     from boomdeploy.models.outputs import simulate_scenario
 
     booms = (S.Boom(length=1.2, EI=2.0, mass_per_length=2.0, tip_mass=0.5, n_el=4, root=(0.1, 0.0),
@@ -541,7 +542,7 @@ def test_latch_moment_is_the_spring_latch_law_at_every_row():
     for k, b in enumerate(booms):
         ml = r.series[f"M_latch[{k}]"]
         on = np.isfinite(ml)
-        law = b.latch.stiffness * (r.series[f"theta[{k}]"] - b.lock_angle) + b.latch.damping * r.series[f"theta_dot[{k}]"]
+        law = -b.latch.stiffness * (r.series[f"theta[{k}]"] - b.lock_angle) - b.latch.damping * r.series[f"theta_dot[{k}]"]
         assert on.sum() > 100 and np.max(np.abs(ml[on] - law[on])) < 1e-12 * np.max(np.abs(law[on]))
     repeats = r.t[1:][np.diff(r.t) == 0]
     np.testing.assert_allclose(repeats, sorted(x.time for x in r.lockups), rtol=0, atol=1e-12)
@@ -561,3 +562,28 @@ def test_a_quoted_number_or_a_syntax_error_in_a_scenario_file_is_named(tmp_path)
         Case(k=float("nan"))
     with pytest.raises(ParameterError, match="k must be a number, got '1'"):
         Case(k="1")
+
+
+def test_latch_moment_converges_to_the_root_moment_after_each_lock_up():
+    """Rigid and spring latches alike: M_latch is finite in every row after a boom's lock-up,
+    the later lock-up instants included (that row of the stage had no latch reading), and it
+    converges to M_root with the mesh (the two differ by the root element's inertia and
+    discretisation): RMS difference 0.04-0.12 of M_root's RMS at n_el 8, 0.004-0.034 at 16."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    rms = {}
+    for n_el in (8, 16):
+        sc = unequal_on_free_hub(damping=0.05)
+        r = simulate_scenario(replace(sc, booms=tuple(replace(b, n_el=n_el) for b in sc.booms)))
+        order = sorted(x.time for x in r.lockups)
+        assert len(set(order)) == 3
+        for x in r.lockups:
+            k = x.boom
+            after = r.stage >= 1 + order.index(x.time)
+            ml, M_root = r.series[f"M_latch[{k}]"], r.series[f"M_root[{k}]"][after]
+            assert np.all(np.isfinite(ml[after])) and not np.isfinite(ml[~after]).any()
+            rms[n_el, k] = np.sqrt(np.mean((ml[after] - M_root) ** 2) / np.mean(M_root**2))
+            if n_el == 16:
+                assert np.dot(ml[after], M_root) / np.dot(M_root, M_root) == pytest.approx(1.0, abs=0.01)
+    for k in range(3):
+        assert rms[16, k] < 0.05 and rms[8, k] > 2.5 * rms[16, k], (k, rms)
