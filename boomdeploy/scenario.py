@@ -431,8 +431,9 @@ class Boom:
     tip_mass and tip_inertia (a point mass and its rotary inertia on the tip), root (position in
     the hub frame), direction (of the boom at the start, hub frame), sense (+1 counter-clockwise,
     -1 clockwise), drive, lock_angle (theta at lock-up, relative to the hub, in [0, pi]; 0:
-    clamped from the start; pi: it never locks, since theta is measured in (-pi, pi] and a boom
-    folded back onto its hub is not a lock-up; ``free``), latch, name."""
+    clamped from the start; pi: it never locks, a boom folded back onto its hub is not a
+    lock-up; ``free``; theta is followed continuously, and a lock-up is theta reaching the lock
+    angle from below), latch, name."""
 
     length: float
     EI: float

@@ -165,20 +165,6 @@ def root_angle(b: BoomItems, root, root_t, hub, hub_t):
     return theta, theta_dot
 
 
-def past_lock(theta, lock):
-    """theta - lock taken onto [-3 pi/2, pi/2): >= 0 once theta (in (-pi, pi]) has reached the
-    lock angle, and continuous through it even where theta wraps at pi on the way (a lock angle
-    near pi: theta - lock jumps by -2 pi there, and a step that crossed both was never seen).
-    The cut at lock + pi/2 lies beyond the lock, so the motion meets it only after locking.  Where
-    theta - lock is already in the interval (every theta in (-pi, pi] for lock = pi/2 but pi) it
-    is returned unchanged, bit for bit.  Arrays too."""
-    if isinstance(theta, float) or np.ndim(theta) == 0:   # the once-per-step test: plain floats
-        g = float(theta) - lock
-        return g - 2 * math.pi if g >= math.pi / 2 else g + 2 * math.pi if g < -1.5 * math.pi else g
-    g = np.asarray(theta, dtype=float) - lock
-    return np.where(g >= math.pi / 2, g - 2 * math.pi, np.where(g < -1.5 * math.pi, g + 2 * math.pi, g))
-
-
 def tip_deflection(b: BoomItems, root, tip, theta, hub) -> float:
     """The memo's w of boom b (not over L): (r_tip - r_root) . e2, e2 the normal of the root
     tangent e1 (memo eqs A4-A5), positive when the tip lags behind the root's rotation."""

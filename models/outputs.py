@@ -101,7 +101,7 @@ def spring_energy(b: A.BoomItems, theta, locked) -> np.ndarray:
     potentials (spring, stop) before lock-up (or with NoLatch), the spring latch after it."""
     drive, latch = b.boom.drive_potential(theta), np.zeros(len(theta))
     if isinstance(b.boom.latch, S.SpringLatch):
-        latch = 0.5 * b.boom.latch.stiffness * A.past_lock(theta, b.boom.lock_angle) ** 2
+        latch = 0.5 * b.boom.latch.stiffness * (theta - b.boom.lock_angle) ** 2
     on = ~locked | isinstance(b.boom.latch, S.NoLatch)
     return np.where(on, drive, latch)
 
@@ -144,7 +144,8 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
         vx, vy = V[:, idx[0, 2]], V[:, idx[0, 3]]
         dx_, dy_ = b.direction
         d = (c * dx_ - s_ * dy_, s_ * dx_ + c * dy_)
-        theta = b.sense * np.arctan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy)
+        # followed continuously, as the run does (run.RootAngles): atan2 wraps at pi, the boom does not
+        theta = np.unwrap(b.sense * np.arctan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy))
         series[f"theta[{k}]"] = theta
         series[f"theta_dot[{k}]"] = b.sense * ((sx * vy - sy * vx) / (sx**2 + sy**2) - hub_t[:, 2])
         # tip deflection in the root frame (assembly.tip_deflection)

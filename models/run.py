@@ -274,15 +274,38 @@ def _state(model, configuration):
     return np.array(q), np.array(v)
 
 
-def _gap(model: A.Model, booms, q, v) -> float:
-    """max over ``booms`` of theta - lock_angle (assembly.past_lock): >= 0 once one of them has
-    reached its lock."""
-    return max(A.past_lock(model.root_angle(b, q, v)[0], b.boom.lock_angle) for b in booms)
+class RootAngles:
+    """The booms' root angles theta relative to the hub, followed continuously through the run.
+    assembly.root_angle is atan2's, in (-pi, pi]; the boom is not bound to that interval: each
+    angle read is taken as the one of its 2 pi class nearest to the boom's last kept angle
+    (``last``, from the start state on), as numpy.unwrap does along a history.  So a lock-up is
+    theta reaching lock_angle from below: a boom turned backwards past -pi does not latch where
+    atan2 wraps, and a lock angle near pi is caught however the step straddles pi.  Where theta
+    never wraps (the memo's runs) the angle is atan2's, bit for bit."""
+
+    def __init__(self, model: A.Model, q, v):
+        self.last = {b.index: model.root_angle(b, q, v)[0] for b in model.booms}
+
+    def at(self, b, theta: float) -> float:
+        """Boom b's continuous angle for the wrapped reading theta."""
+        ref = self.last[b.index]
+        return theta + 2 * math.pi * round((ref - theta) / (2 * math.pi))
+
+    def gap(self, model: A.Model, booms, q, v) -> float:
+        """max over ``booms`` of theta - lock_angle: >= 0 once one of them has reached its lock."""
+        return max(self.at(b, model.root_angle(b, q, v)[0]) - b.boom.lock_angle for b in booms)
+
+    def keep(self, model: A.Model, booms, q, v) -> None:
+        """The angles of ``booms`` at the state (q, v) that the run keeps."""
+        for b in booms:
+            self.last[b.index] = self.at(b, model.root_angle(b, q, v)[0])
 
 
-def _crossing_test(model: A.Model, booms):
+def _crossing_test(model: A.Model, booms, angles: RootAngles):
     """A cheap once-per-step test on the coordinates q alone: has any of ``booms`` reached its
-    lock angle relative to the hub (``_gap`` >= 0, the same angle as assembly.root_angle)?"""
+    lock angle relative to the hub (``RootAngles.gap`` >= 0, the same angle as
+    assembly.root_angle)?  A step that has not is kept in ``angles``; one that has is redone
+    from its start (``locate``), whose angles stay the last kept."""
     if not booms:
         return lambda q: False
     hub = None if model.hub_node is None else int(model.node_indices(model.hub_node)[2])
@@ -290,50 +313,56 @@ def _crossing_test(model: A.Model, booms):
              b.refs[0][3], b) for b in booms]
 
     def crossed(q):
+        now = []
         for ix, iy, rx, ry, b in rows:
             sx, sy = rx + q[ix], ry + q[iy]
             d = b.direction if hub is None else A.turned(b.direction, q[hub])
-            if A.past_lock(b.sense * math.atan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy), b.boom.lock_angle) >= 0:
+            theta = angles.at(b, b.sense * math.atan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy))
+            if theta >= b.boom.lock_angle:
                 return True
+            now.append(theta)
+        for (*_, b), theta in zip(rows, now):
+            angles.last[b.index] = theta
         return False
 
     return crossed
 
 
-def _step(model: A.Model, booms, q, v, tau0, h, spectral_radius):
+def _step(model: A.Model, booms, angles, q, v, tau0, h, spectral_radius):
     """One restarted step of size h from state (q, v) at tau0: (gap, q1, v1)."""
     model.set_initial(q, v)
     model.mbs.SetPostStepUserFunction(0)
     _solve(model, settings(h, tau0, tau0 + h, spectral_radius, scenario=model.scenario))
     q1, v1 = _state(model, exu.ConfigurationType.Current)
-    return _gap(model, booms, q1, v1), q1, v1
+    return angles.gap(model, booms, q1, v1), q1, v1
 
 
-def locate(model: A.Model, q, v, tau0, dtau, spectral_radius, booms=None):
+def locate(model: A.Model, angles: RootAngles, q, v, tau0, dtau, spectral_radius, booms=None):
     """The step size h* in (0, 2 dtau] where the first of ``booms`` (default: all) reaches its
-    lock angle, and the state there: Brent on the step size of the redone step.
+    lock angle (``angles``: the run's, kept at the step's start), and the state there: Brent on
+    the step size of the redone step.
 
     The gap < 0 at tau0 and >= 0 at tau0 + dtau on the main run; the restarted step may differ
     slightly, hence the bracket is widened to 2 dtau if needed.  Returns (h*, q*, v*)."""
     booms = model.booms if booms is None else booms
     hi = dtau
     for _ in range(2):
-        if _step(model, booms, q, v, tau0, hi, spectral_radius)[0] >= 0:
+        if _step(model, booms, angles, q, v, tau0, hi, spectral_radius)[0] >= 0:
             break
         hi *= 2
     else:
         raise RunFailure(Failure.LOCKUP_LOST, "lock-up crossing lost when the last step was redone")
-    gap0 = _gap(model, booms, q, v)   # the gap at h = 0 is the start state's: no solve.  A solve of
+    gap0 = angles.gap(model, booms, q, v)   # the gap at h = 0 is the start state's: no solve.  A solve of
     if gap0 >= 0:                     # a step of 1e-9 dtau is ill-conditioned (1/h^2 in the iteration
         return 0.0, q, v              # matrix) and failed Newton on four booms on a free hub, dt 5e-4
 
     def gap(h):
-        return gap0 if h == 0.0 else _step(model, booms, q, v, tau0, h, spectral_radius)[0]
+        return gap0 if h == 0.0 else _step(model, booms, angles, q, v, tau0, h, spectral_radius)[0]
     try:
         h_star = brentq(gap, 0.0, hi, xtol=1e-13, rtol=4 * np.finfo(float).eps, maxiter=60)
     except RuntimeError:
         raise RunFailure(Failure.LOCKUP_LOST, "Brent iteration on the lock-up step did not converge") from None
-    _, q1, v1 = _step(model, booms, q, v, tau0, h_star, spectral_radius)
+    _, q1, v1 = _step(model, booms, angles, q, v, tau0, h_star, spectral_radius)
     return h_star, q1, v1
 
 
@@ -512,6 +541,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
     else:
         _set_pendulum_start_acceleration(model)
     locked = {b.index for b in model.booms if b.boom.clamped}
+    angles = RootAngles(model, q, v)
     stages, lockups = [], []
     info = {"reduced_steps": 0, "latch_energy_lost": 0.0, "kinetic_energy_lock": []}
     t, t_stop, from_rest, ended = 0.0, end.time, True, None
@@ -528,7 +558,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
         if states is not None:
             states.append((len(stages), t, np.array(q), np.array(model.coordinates()[1])))
 
-        crossed = _crossing_test(model, waiting)
+        crossed = _crossing_test(model, waiting, angles)
 
         def go_on(qn):          # once per step: plain ndarray methods, not numpy's wrapper functions
             if not (np.abs(qn[tips]) < limits).all():
@@ -563,7 +593,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
             ended = "stopped"
             break
         q1, v1 = _state(model, exu.ConfigurationType.Current)
-        if not waiting or _gap(model, waiting, q1, v1) < 0:   # reached t_stop
+        if not waiting or angles.gap(model, waiting, q1, v1) < 0:   # reached t_stop
             stages.append(Stage(t, t_stop, frozenset(locked), data))
             ended = ended or ("no-lockup" if waiting and (end.event is not None) else "end-time")
             break
@@ -572,20 +602,20 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
         q_n, v_n = _state(model, exu.ConfigurationType.StartOfStep)
         t_n = float(data[f"{model.boom.index}.root"][-1, 0]) if len(data[f"{model.boom.index}.root"]) else t
         try:
-            h_star, q, v = locate(model, q_n, v_n, t_n, dt, spectral_radius, waiting)
+            h_star, q, v = locate(model, angles, q_n, v_n, t_n, dt, spectral_radius, waiting)
         except RunFailure as err:
             raise _partial(err, stages, lockups, info, data, t, frozenset(locked)) from None
         t_lock = t_n + h_star
         if states is not None:
             states[-1] = (len(stages), t_lock, q, v)
-        now = [b for b in waiting if A.past_lock(model.root_angle(b, q, v)[0], b.boom.lock_angle) >= -SIMULTANEOUS]
+        now = [b for b in waiting if angles.gap(model, [b], q, v) >= -SIMULTANEOUS]
         data = _append(model, data, t_lock, q, v, solved=h_star > 0)
         stages.append(Stage(t, t_lock, frozenset(locked), data))
         for b in now:
             theta, theta_dot = model.root_angle(b, q, v)
             lockups.append(LockUp(boom=b.index, time=t_lock, theta_dot=theta_dot,
                                   w=model.tip_deflection(b, q, theta)))
-            info.setdefault("lockup_residual", A.past_lock(theta, b.boom.lock_angle))
+            info.setdefault("lockup_residual", angles.at(b, theta) - b.boom.lock_angle)
             info.setdefault("lockup_last_step", h_star)
             try:
                 check_lock_rate(theta_dot, _LOCK_RESOLUTION, f"boom {b.index}'s lock angle {b.boom.lock_angle:.6g}")
@@ -599,6 +629,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
         v_plus, e_lost = latch(model, q, v, ss, now)
         info["latch_energy_lost"] += e_lost
         locked |= {b.index for b in now}
+        angles.keep(model, pending(), q, v)   # the located state is the next stage's start
         model.set_initial(q, v_plus)
         t, from_rest, v = t_lock, False, v_plus
         if end.event == "first-locked" or (end.event == "all-locked" and not pending()):

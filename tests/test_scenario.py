@@ -587,3 +587,25 @@ def test_latch_moment_converges_to_the_root_moment_after_each_lock_up():
                 assert np.dot(ml[after], M_root) / np.dot(M_root, M_root) == pytest.approx(1.0, abs=0.01)
     for k in range(3):
         assert rms[16, k] < 0.05 and rms[8, k] > 2.5 * rms[16, k], (k, rms)
+
+
+def test_root_angle_is_followed_through_a_half_turn():
+    """theta is continuous where atan2 wraps at pi (run.RootAngles, outputs.histories): a boom
+    turned backwards by a torque through three turns never latches (it was a false lock-up at
+    the wrap, reported FAILED), and an undamped spring relaxed at 2 rad swings the boom to
+    ~4 rad and back with its energy kept to the integrator's dissipation (the spring's
+    potential jumped by 12 at the wrap against a total of 2)."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    back = S.Boom(length=1.0, EI=5.0, mass_per_length=1.0, tip_mass=0.5, n_el=4, drive=S.TorqueDrive(-2.0))
+    r = simulate_scenario(S.Scenario(hub=S.FixedHub(), booms=(back,), end=S.End(4.0), solver=S.Solver(dt=2e-3)))
+    theta = r.series["theta[0]"]
+    assert r.status.value == "no-lockup" and not r.lockups and theta[-1] < -6 * math.pi
+    assert np.max(np.abs(np.diff(theta))) < 0.05
+    swing = S.Boom(length=1.0, EI=5.0, mass_per_length=1.0, tip_mass=0.5, n_el=4, latch=S.NoLatch(),
+                   drive=S.SpringDrive(1.0, neutral=2.0))
+    r = simulate_scenario(S.Scenario(hub=S.FixedHub(), booms=(swing,), end=S.End(6.0), solver=S.Solver(dt=1e-3)))
+    c = r.columns()
+    E = c["kinetic_energy"] + c["strain_energy"] + c["spring_energy"]
+    assert c["theta[0]"].max() > math.pi + 0.7 and np.max(np.abs(np.diff(c["theta[0]"]))) < 0.05
+    assert np.ptp(E) < 0.01 * E[0]
