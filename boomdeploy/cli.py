@@ -130,6 +130,10 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument("--json", action="store_true", help="print one JSON object")
     sim.add_argument("--out", help="also write the histories (CSV) and the summary (JSON) into this folder")
     sim.add_argument("--nondimensional", action="store_true", help="outputs over the scenario's [scales]")
+    sim.add_argument("--shapes-at", dest="shapes_at", metavar="T1,T2,...",
+                     help="boom shapes at these instants (in the scenario's time unit), written to "
+                          "--out as NAME_shapes.csv")
+    _add_allow_expensive(sim)
     sim.add_argument("--every", type=float, metavar="DT",
                      help="with --out: one CSV row per DT of time (in the units of the t column) and at "
                           "each lock-up, instead of every solver step; the summary still reads every step")
@@ -232,10 +236,14 @@ def _simulate(args) -> int:
 
         check_folder("--out", args.out)
     from .compare.files import scenario_record, write_scenario
-    from .models.outputs import simulate_scenario   # Exudyn only once the command runs
+    from .models.outputs import check_request, simulate_scenario   # Exudyn only once the command runs
 
+    shapes_at = () if args.shapes_at is None else tuple(_grid_number("--shapes-at", x) for x in _items(args.shapes_at))
+    if shapes_at and not args.out:
+        raise ParameterError("--shapes-at writes the shapes to --out: give --out DIR too")
+    check_request(sc, shapes_at, args.allow_expensive)   # the request's own errors, before the run's
     try:
-        result = simulate_scenario(sc)
+        result = simulate_scenario(sc, shapes_at=shapes_at, allow_expensive=args.allow_expensive)
     except ParameterError as err:    # a law or hub motion that failed in the run: its file too
         raise ParameterError(f"{args.file}: {err}") from None
     # what made it: the scenario itself (its TOML table, so a lost or edited file does not lose

@@ -334,7 +334,9 @@ class ScenarioResult:
         return pd.DataFrame(self.columns(nondimensional))
 
     def summary(self, nondimensional: bool = False) -> dict:
-        """Per output its min, max, the times of both and its final value; the lock-ups; status."""
+        """Per output its min, max, the times of both and its final value; the lock-ups; status;
+        ``units``: "scenario" (the scenario's own, SI for an SI scenario) or "nondimensional"
+        (over its Scales)."""
         cols = self.columns(nondimensional)
         t = cols.pop("t")
         cols.pop("stage")
@@ -348,7 +350,8 @@ class ScenarioResult:
             out[name] = {"min": float(v[i]), "t_min": float(t[i]), "max": float(v[j]), "t_max": float(t[j]),
                          "final": float(v[ok][-1])}
         k = self.scenario.scales.time if nondimensional else 1.0
-        return {"scenario": self.scenario.name, "status": self.status.value, "reason": self.reason,
+        return {"scenario": self.scenario.name, "units": "nondimensional" if nondimensional else "scenario",
+                "status": self.status.value, "reason": self.reason,
                 "failure": None if self.failure is None else self.failure.value,
                 "lockups": [{"boom": x.boom, "t": float(x.time / k), "theta_dot": float(x.theta_dot * k),
                              "w": float(x.w / (self.scenario.scales.length if nondimensional else 1.0))}

@@ -128,24 +128,37 @@ def scenario_record(result, nondimensional: bool = False) -> dict:
 
 
 def write_scenario(result, base, *, nondimensional: bool = False, every: float | None = None,
-                   label: str | None = None) -> tuple[Path, Path]:
-    """A scenario's run as BASE.csv (its histories after two comment lines: the provenance stamp
-    and the scenario's parameters) and BASE.json (``scenario_record``); returns both paths.
-    every: one CSV row per interval (in the t column's unit, ScenarioResult.sampled), the
-    summary still from every step; label: what made the file, on the provenance line (default
-    "write_scenario NAME"; the CLI's "simulate FILE.toml")."""
+                   label: str | None = None) -> tuple[Path, ...]:
+    """A scenario's run as BASE.csv (its histories after two comment lines: the provenance stamp,
+    with the units, and the scenario's parameters), BASE.json (``scenario_record``) and, where the
+    result has boom shapes (simulate_scenario's shapes_at), BASE_shapes.csv (t, boom, node, x, y;
+    the same two comment lines); returns the paths.  every: one CSV row per interval (in the t
+    column's unit, ScenarioResult.sampled), the summary still from every step; label: what made
+    the file, on the provenance line (default "write_scenario NAME"; the CLI's "simulate
+    FILE.toml")."""
     base = Path(base)
     record = scenario_record(result, nondimensional)
-    if every is not None:
-        result = result.sampled(every * (result.scenario.scales.time if nondimensional else 1.0))
-    cols = result.columns(nondimensional)
-    text = io.StringIO()
-    text.write(f"# boomdeploy {label or 'write_scenario ' + base.name}: {json.dumps(record['provenance'])}\n")
-    text.write(f"# parameters: {json.dumps(record['parameters'])}\n")
-    w = csv.writer(text)
-    w.writerow(cols)
-    w.writerows(zip(*(c.tolist() for c in cols.values())))
-    paths = base.with_name(base.name + ".csv"), base.with_name(base.name + ".json")
-    atomic_write(paths[0], text.getvalue())
+    units = ", outputs nondimensional (over the scenario's scales)" if nondimensional else ""
+    head = (f"# boomdeploy {label or 'write_scenario ' + base.name}{units}: {json.dumps(record['provenance'])}\n"
+            f"# parameters: {json.dumps(record['parameters'])}\n")
+    sampled = result if every is None else result.sampled(every * (result.scenario.scales.time if nondimensional
+                                                                   else 1.0))
+    cols = sampled.columns(nondimensional)
+    tables = [(".csv", list(cols), zip(*(c.tolist() for c in cols.values())))]
+    if result.shapes:
+        T, L = (result.scenario.scales.time, result.scenario.scales.length) if nondimensional else (1.0, 1.0)
+        tables.append(("_shapes.csv", ["t", "boom", "node", "x", "y"],
+                       [(s.t / T, s.boom, i, x / L, y / L) for s in result.shapes
+                        for i, (x, y) in enumerate(zip(s.x.tolist(), s.y.tolist()))]))
+    paths = []
+    for suffix, header, rows in tables:
+        text = io.StringIO()
+        text.write(head)
+        w = csv.writer(text, lineterminator="\n")   # the comment lines' ending (csv's default is CRLF)
+        w.writerow(header)
+        w.writerows(rows)
+        paths.append(base.with_name(base.name + suffix))
+        atomic_write(paths[-1], text.getvalue())
+    paths.insert(1, base.with_name(base.name + ".json"))
     atomic_write(paths[1], json.dumps(record, indent=2))
-    return paths
+    return tuple(paths)

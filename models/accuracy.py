@@ -212,14 +212,8 @@ def check_cost(case: Case, first: Discretisation, *, tau_max: float, post_lock_p
     costs = [R.estimated_cost(case, n_el=d.n_el, dtau=d.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
                               full=full) for d in runs]
     steps, cost = max(c[1] for c in costs), sum(c[0] for c in costs)
-    if steps > R.MAX_STEPS:
-        raise ParameterError(f"dtau = {first.dtau:g} makes {steps:.3g} steps, more than Exudyn's step counter "
-                             f"holds ({R.MAX_STEPS}): raise dtau")
-    if cost > R.COST_LIMIT and not allow_expensive:
-        raise ParameterError(f"{first}: an estimated {cost:.3g} element-steps (up to tau_max = {tau_max:g}"
-                             f"{', with the companion run' if estimate else ''}), {cost / R.COST_LIMIT:.2g}x "
-                             f"the {R.COST_LIMIT:.0e} allowed without allow_expensive=True (CLI: "
-                             f"--allow-expensive); at ~5 us each, {5e-6 * cost / 60:.0f} min")
+    R.check_budget(steps, cost, allow_expensive, step=f"dtau = {first.dtau:g}",
+                   run=f"{first} up to tau_max = {tau_max:g}{', with the companion run' if estimate else ''}")
 
 
 def _answer(fine: Deployment, e: Errors | None, d: Discretisation, caveats, started) -> Deployment:

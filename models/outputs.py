@@ -183,10 +183,14 @@ def _latch_moments(model: A.Model, run: R.Run, t: np.ndarray, stage: np.ndarray,
 
 
 def shapes(model: A.Model, states: list, at) -> tuple:
-    """Node positions of every boom at the steps nearest to the instants ``at``."""
+    """Node positions of every boom at the steps nearest to the instants ``at`` that the run
+    reached (up to half a step beyond its last)."""
     t = np.array([s[1] for s in states])
     out = []
+    dt = model.scenario.dt
     for when in at:
+        if when > t[-1] + 0.5 * dt:
+            continue
         k = int(np.argmin(np.abs(t - when)))
         q = states[k][2]
         for b in model.booms:
@@ -217,17 +221,45 @@ def step_warnings(sc: S.Scenario) -> tuple[Caveat, ...]:
     return tuple(out)
 
 
+def check_cost(sc: S.Scenario, allow_expensive: bool = False) -> None:
+    """Refuse, before anything is built, a scenario Exudyn cannot count (more than 2^31 - 1 steps)
+    or, unless ``allow_expensive``, one beyond run.COST_LIMIT element-steps (every boom's n_el
+    times the steps to end.time, + end.after with an end event): each step's state is kept for the
+    outputs, ~64 bytes an element-step, 3 GiB at the limit."""
+    horizon = sc.end.time + (sc.end.after if sc.end.event else 0.0)
+    steps = math.ceil(horizon / sc.dt)
+    n_el = sum(b.n_el for b in sc.booms)
+    R.check_budget(steps, steps * n_el, allow_expensive, step=f"solver.dt = {sc.dt:g} to t = {horizon:g}",
+                   run=f"{steps:.3g} steps of {n_el} elements (every boom's n_el), each step's state kept")
+
+
+def check_request(sc: S.Scenario, shapes_at=(), allow_expensive: bool = False) -> tuple[float, ...]:
+    """What ``simulate_scenario`` checks before it builds anything: the instants ``shapes_at``
+    (one or several, in [0, end.time], or to end.time + end.after with an end event; returned as
+    a tuple) and the cost (``check_cost``)."""
+    at = tuple(R.real("shapes_at", x) for x in np.atleast_1d(np.asarray(shapes_at, dtype=object)))
+    horizon, what = (sc.end.time + sc.end.after, "end.time + end.after") if sc.end.event else (sc.end.time, "end.time")
+    late = [x for x in at if not 0 <= x <= horizon]
+    if late:
+        raise ParameterError(f"shapes_at must be in [0, {what} = {horizon:g}], got {late[0]:g}")
+    check_cost(sc, allow_expensive)
+    return at
+
+
 def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WALL_LIMIT,
-                      on_step=None) -> ScenarioResult:
+                      on_step=None, allow_expensive: bool = False) -> ScenarioResult:
     """Run scenario ``sc`` (its solver settings and end) and return its outputs; a breakdown is
     Status.FAILED with its Failure and what was computed before it, a scenario with an end
     event that never came is NO_LOCKUP.  A failing drive law is bad input: ParameterError.
+    shapes_at: instants (one or several, ``check_request``) of the boom shapes, each at the
+    nearest step the run reached (none beyond the end of a run that stopped early).
     on_step: the user's post-step function ``on_step(mbs, t)``, called after every step the run
-    keeps; False ends the run there (``run.run_stages``)."""
+    keeps; False ends the run there (``run.run_stages``).  allow_expensive: run beyond the cost
+    guard (``check_cost``)."""
     if not isinstance(sc, S.Scenario):
         raise ParameterError(f"scenario must be a boomdeploy.scenario.Scenario, got {sc!r}")
     R.positive("wall_limit", wall_limit)
-    at = tuple(R.real("shapes_at", x) for x in shapes_at)
+    at = check_request(sc, shapes_at, allow_expensive)
     start = time.perf_counter()
     model = A.assemble(sc)
     states = []

@@ -17,7 +17,9 @@ from matplotlib.animation import FuncAnimation
 
 
 def histories(result, names, ax=None, nondimensional: bool = False):
-    """Each output in ``names`` against time, the lock-ups marked; returns the Axes."""
+    """Each output in ``names`` (a list of names, or one name) against time, the lock-ups
+    marked; returns the Axes."""
+    names = [names] if isinstance(names, str) else list(names)
     if ax is None:
         ax = plt.figure().add_subplot()
     cols = result.columns(nondimensional)

@@ -50,6 +50,19 @@ COST_LIMIT = 5e7        # element-steps beyond which a run needs allow_expensive
 MAX_STEPS = 2**31 - 1   # Exudyn counts steps in a 32-bit int: more wrap round to nonsense times
 
 
+def check_budget(steps: int, cost: float, allow_expensive: bool, *, step: str, run: str) -> None:
+    """Refuse, before anything is built, a run of ``steps`` steps Exudyn cannot count (more than
+    MAX_STEPS in one solve) or, unless ``allow_expensive``, one of ``cost`` element-steps beyond
+    COST_LIMIT.  step: the step size that makes the steps ("dtau = 1e-09"); run: what is run."""
+    if steps > MAX_STEPS:
+        raise ParameterError(f"{step} makes {steps:.3g} steps, more than Exudyn's step counter holds "
+                             f"({MAX_STEPS}): raise it")
+    if cost > COST_LIMIT and not allow_expensive:
+        raise ParameterError(f"{run}: an estimated {cost:.3g} element-steps, {cost / COST_LIMIT:.2g}x the "
+                             f"{COST_LIMIT:.0e} allowed without allow_expensive=True (CLI: --allow-expensive); at "
+                             f"~5 us each, {5e-6 * cost / 60:.0f} min")
+
+
 def residual_floor(sc: S.Scenario) -> float:
     """Round-off floor of Exudyn's Newton residual (2-norm of the ODE2 forces), scaled units.
 

@@ -81,7 +81,7 @@ def test_every_thins_the_written_histories_and_keeps_each_lock_up(capsys, tmp_pa
 
 def test_constant_torque_drive_with_a_damped_latch_in_si():
     sc = S.read(EXAMPLES / "constant_torque.toml")
-    r = simulate_scenario(sc, shapes_at=(0.0, 2.0, 10.0))
+    r = simulate_scenario(sc, shapes_at=(0.0, 2.0, 4.0))
     b = sc.booms[0]
     (lock,) = r.lockups
     # the hub guided along y: no y momentum ever (the guide takes x)
@@ -91,7 +91,8 @@ def test_constant_torque_drive_with_a_damped_latch_in_si():
     assert r.series["kinetic_energy"][post][-1] < 0.2 * r.series["kinetic_energy"][post][0]
     # shapes: SI node positions, the root on the hub, the tip a boom length away
     first, last = r.shapes[0], r.shapes[-1]
-    assert first.t == 0.0 and last.t == pytest.approx(r.t[-1])
+    assert r.t[-1] < 4.0 and len(r.shapes) == 2         # the run ends 1 s after the lock-up: no shape at 4
+    assert first.t == 0.0 and last.t == pytest.approx(2.0)
     assert np.hypot(first.x[-1] - first.x[0], first.y[-1] - first.y[0]) == pytest.approx(b.length, rel=1e-9)
     assert np.hypot(last.x[-1] - last.x[0], last.y[-1] - last.y[0]) < b.length
     nd = r.columns(nondimensional=True)
@@ -162,3 +163,49 @@ def test_four_booms_on_a_free_hub_lock_up_at_every_step():
         times[dt] = {x.boom: x.time for x in r.lockups}
     for b in range(4):
         assert times[5e-4][b] == pytest.approx(times[2.5e-4][b], abs=3e-4)
+
+
+def test_shapes_are_written_with_the_units_and_what_made_them(capsys, tmp_path):
+    """--shapes-at: the boom shapes at those instants into NAME_shapes.csv (t, boom, node, x, y)
+    after the histories' comment lines; a nondimensional run says so in both files (they were
+    alike but for the numbers), and every line ends in LF (the rows ended in CRLF)."""
+    code, si = simulate_json(capsys, "tri_boom.toml", "--out", str(tmp_path / "si"), "--shapes-at", "0,0.3")
+    code2, nd = simulate_json(capsys, "tri_boom.toml", "--out", str(tmp_path / "nd"), "--shapes-at", "0,0.3",
+                              "--nondimensional")
+    assert code == code2 == 0 and (si["units"], nd["units"]) == ("scenario", "nondimensional")
+    sc = S.read(EXAMPLES / "tri_boom.toml")
+    for folder, L in (("si", 1.0), ("nd", sc.scales.length)):
+        raw = (tmp_path / folder / "tri_boom_shapes.csv").read_bytes()
+        assert b"\r" not in raw and b"\r" not in (tmp_path / folder / "tri_boom.csv").read_bytes()
+        lines = raw.decode().splitlines()
+        assert ("nondimensional" in lines[0]) == (folder == "nd") and lines[1].startswith("# parameters: ")
+        assert lines[2] == "t,boom,node,x,y"
+        rows = np.array([[float(v) for v in x.split(",")] for x in lines[3:]])
+        assert sorted(set(rows[:, 0] * (sc.scales.time if folder == "nd" else 1.0))) == pytest.approx([0.0, 0.3])
+        assert len(rows) == 2 * sum(b.n_el + 1 for b in sc.booms)
+        start = rows[(rows[:, 0] == 0) & (rows[:, 1] == 0)]
+        b = sc.booms[0]                                            # straight along its direction at t = 0
+        assert np.hypot(*(start[-1, 3:] - start[0, 3:])) == pytest.approx(b.length / L, rel=1e-12)
+    assert main(["simulate", str(EXAMPLES / "tri_boom.toml"), "--shapes-at", "0.5"]) == 2
+    assert "give --out DIR" in capsys.readouterr().err
+    assert main(["simulate", str(EXAMPLES / "tri_boom.toml"), "--out", str(tmp_path), "--shapes-at", "9"]) == 2
+    assert "shapes_at must be in [0, end.time + end.after = 3.5], got 9" in capsys.readouterr().err
+
+
+def test_a_run_beyond_the_cost_guard_is_refused_before_it_is_built(capsys, tmp_path):
+    """n_el 10^8 (it grew to 2 GB assembling) or end.time 10^6 (every step's state is kept) is
+    refused with its cost, as `run` does, unless --allow-expensive / allow_expensive=True."""
+    from boomdeploy.models.outputs import check_cost
+
+    sc = S.read(EXAMPLES / "tri_boom.toml")
+    huge = replace(sc, booms=(replace(sc.booms[0], n_el=10**8),) + sc.booms[1:])
+    with pytest.raises(S.ParameterError, match=r"element-steps, .*x the 5e\+07 allowed without allow_expensive"):
+        simulate_scenario(huge)
+    with pytest.raises(S.ParameterError, match="more than Exudyn's step counter"):
+        check_cost(replace(sc, end=S.End(1e7), solver=replace(sc.solver, dt=1e-3)), allow_expensive=True)
+    check_cost(sc)                                                       # the file itself is cheap
+    long_ = tmp_path / "long.toml"
+    long_.write_text((EXAMPLES / "tri_boom.toml").read_text().replace("time = 3.0", "time = 1e6"))
+    assert main(["simulate", str(long_)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--allow-expensive" in err

@@ -17,7 +17,7 @@ EXAMPLES = Path(__file__).parents[1] / "examples"
 @pytest.fixture(scope="module")
 def result():
     sc = S.read(EXAMPLES / "unequal_booms.toml")
-    return simulate_scenario(S.Scenario(hub=sc.hub, booms=sc.booms, end=S.End(1.6, event="all-locked"),
+    return simulate_scenario(S.Scenario(hub=sc.hub, booms=sc.booms, end=S.End(1.6),
                                         solver=sc.solver), shapes_at=np.linspace(0, 1.6, 9))
 
 
@@ -27,6 +27,8 @@ def test_histories_and_shapes(result):
     np.testing.assert_array_equal(ax.lines[0].get_ydata(), result.series["theta[0]"])
     with pytest.raises(KeyError, match="theta\\[7\\]"):
         plotting.histories(result, ["theta[7]"])
+    ax = plotting.histories(result, "theta[1]")          # one name: that output (it plotted "t", then failed)
+    np.testing.assert_array_equal(ax.lines[0].get_ydata(), result.series["theta[1]"])
     ax = plotting.shapes(result)
     assert len(ax.lines) == len(result.shapes) == 9 * 2
 

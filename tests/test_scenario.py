@@ -609,3 +609,17 @@ def test_root_angle_is_followed_through_a_half_turn():
     E = c["kinetic_energy"] + c["strain_energy"] + c["spring_energy"]
     assert c["theta[0]"].max() > math.pi + 0.7 and np.max(np.abs(np.diff(c["theta[0]"]))) < 0.05
     assert np.ptp(E) < 0.01 * E[0]
+
+
+def test_shapes_at_one_instant_or_several_within_the_run():
+    """shapes_at takes one instant or several, each in [0, end.time] (a scalar was a bare
+    TypeError; an instant after the end silently gave the last step's shape)."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    sc = S.Scenario(hub=S.FixedHub(), booms=(boom(),), end=S.End(0.2), solver=S.Solver(dt=1e-2))
+    (one,) = simulate_scenario(sc, shapes_at=0.1).shapes
+    assert one.t == pytest.approx(0.1) and len(one.x) == sc.booms[0].n_el + 1
+    for bad, message in ((-0.1, r"shapes_at must be in \[0, end.time = 0.2\], got -0.1"),
+                         ([0.1, 5.0], "got 5"), ("soon", "shapes_at must be a number")):
+        with pytest.raises(ParameterError, match=message):
+            simulate_scenario(sc, shapes_at=bad)
