@@ -75,7 +75,7 @@ def test_torque_into_a_damped_stop_rests_where_stop_and_torque_balance():
 def test_a_lock_angle_near_pi_locks_on_time_and_pi_never_locks():
     """A stiff boom (J = 2 about its root) under a constant torque T = 1: theta = T t^2 / (2 J), so a
     rigid latch at 3.0 engages at t = sqrt(12), one just below pi at sqrt(4 lock) though its step
-    also crosses theta's wrap at pi.  At pi no lock-up is looked for: the boom swings on past it
+    also crosses pi, where atan2 wraps (theta is followed continuously: run.RootAngles).  At pi no lock-up is looked for: the boom swings on past it
     and the run, with every boom done, is not a no-lockup."""
     def run(lock, end):
         b = S.Boom(length=1.0, EI=1e3, mass_per_length=3.0, tip_mass=1.0, EA=1e6, n_el=4,
@@ -89,7 +89,7 @@ def test_a_lock_angle_near_pi_locks_on_time_and_pi_never_locks():
         assert x.time == pytest.approx(math.sqrt(4 * lock), rel=1e-3)
     free = run(math.pi, 4.0)
     assert not free.lockups and free.status.value == "locked" and "without a lock" in free.reason
-    assert np.min(free.series["theta[0]"]) < -3.0                        # it went past pi (wrapped)
+    assert np.max(free.series["theta[0]"]) > math.pi + 0.1              # past pi, theta continuous
 
 
 def test_stop_and_parallel_drives_from_toml():
