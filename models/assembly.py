@@ -9,7 +9,7 @@ Exudyn conventions used here (checked by tests/test_models.py and tests/test_sce
   angle atan2(slope_y, slope_x);
 - ``ObjectConnectorTorsionalSpringDamper`` from a hub marker whose frame (``localHT``) is the
   boom's lock direction in the hub frame measures alpha, the root slope's angle from the lock
-  direction, and applies the moment -stiffness (alpha - offset) - damping alpha_dot about +z to
+  direction (continuously with a ``NodeGenericData`` of its own, else wrapped to (-pi, pi]), and applies the moment -stiffness (alpha - offset) - damping alpha_dot about +z to
   the root.  With theta = lock_angle + sense alpha, the spring T = kbar (neutral - theta) -
   c theta_dot in the theta sense is offset = sense (neutral - lock_angle); a user torque
   function returns -sense T(theta, theta_dot, t);
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import (CartesianSpringDamper, CoordinateConstraint, MarkerBodyPosition, MarkerBodyRigid, MarkerNodeCoordinate,
-                                  MarkerNodePosition, MarkerNodeRigid, NodePoint2DSlope1, NodePointGround,
+                                  MarkerNodePosition, MarkerNodeRigid, NodeGenericData, NodePoint2DSlope1, NodePointGround,
                                   NodeRigidBody2D, ObjectANCFCable2D, ObjectConnectorTorsionalSpringDamper,
                                   ObjectGenericODE2, ObjectGround, ObjectJointGeneric, ObjectJointRevolute2D,
                                   ObjectRigidBody2D, SensorBody, SensorNode, SensorObject)
@@ -188,6 +188,7 @@ class Model:
     hub_sensors: dict        # "pose", "rate" -> sensor numbers (empty for a fixed hub)
     spec: object = None
     hub_motion: tuple = ()   # a prescribed hub's HubMotion per coordinate (x, y, angle)
+    angles0: np.ndarray = None   # the drives' continuous angles at the start (Exudyn's data coordinates)
 
     @property
     def boom(self) -> BoomItems:
@@ -202,12 +203,16 @@ class Model:
         return (sd.GetODE2Coordinates(configuration=configuration),
                 sd.GetODE2Coordinates_t(configuration=configuration))
 
-    def set_initial(self, q, v) -> None:
-        """Start state of the next solve; also the current one, where Exudyn linearizes."""
+    def set_initial(self, q, v, fresh: bool = False) -> None:
+        """Start state of the next solve; also the current one, where Exudyn linearizes.  The
+        drives' continuous angles (data coordinates) go on from the last solve's, which lies within
+        a step of every state a run restarts from; ``fresh``: a run's start, from their start values."""
         sd = self.mbs.systemData
+        data = self.angles0 if fresh else sd.GetDataCoordinates(configuration=exu.ConfigurationType.Current)
         for c in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
             sd.SetODE2Coordinates(q, configuration=c)
             sd.SetODE2Coordinates_t(v, configuration=c)
+            sd.SetDataCoordinates(data, configuration=c)
 
     def node_indices(self, node: int) -> np.ndarray:
         return np.asarray(self.mbs.systemData.GetNodeLTGODE2(node))
@@ -308,7 +313,8 @@ def assemble(sc: S.Scenario, spec=None) -> Model:
     for b in booms:
         b.ltg = [np.asarray(mbs.systemData.GetNodeLTGODE2(n)) for n in b.nodes]
     return Model(scenario=sc, SC=SC, mbs=mbs, booms=booms, hub_node=hub_node, hub_sensors=hub_sensors, spec=spec,
-                 hub_motion=hub_motion)
+                 hub_motion=hub_motion, angles0=np.array(mbs.systemData.GetDataCoordinates(
+                     configuration=exu.ConfigurationType.Initial)))
 
 
 def _sensor(mbs, item, **kw):
@@ -378,14 +384,19 @@ def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, ground, e
                                                                                 translation=[0.0, 0.0, 0.0])))
     drives, laws = [], []
     for dr in b.drives:
+        # each drive measures alpha continuously (Exudyn's NodeGenericData for it, from alpha at the
+        # start, -sense lock_angle): alone, alpha is wrapped to (-pi, pi] about the lock direction,
+        # and the torque of a boom turned beyond lock_angle - pi jumped (a spring relaxed at -1
+        # sent the boom spinning)
+        turns = mbs.AddNode(NodeGenericData(initialCoordinates=[-b.sense * b.lock_angle], numberOfDataCoordinates=1))
         if isinstance(dr, S.SpringDrive):   # Exudyn's C++ connector
             drives.append(mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-                markerNumbers=[lock_frame, root], stiffness=dr.stiffness, damping=dr.damping,
+                markerNumbers=[lock_frame, root], nodeNumber=turns, stiffness=dr.stiffness, damping=dr.damping,
                 offset=b.sense * (dr.relaxed(b.lock_angle) - b.lock_angle))))
         elif not isinstance(dr, S.NoDrive):  # torque, law, stop: the drive's torque_at in Python
             laws.append(LawCall(dr, b.lock_angle, b.sense))
             drives.append(mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-                markerNumbers=[lock_frame, root], stiffness=0.0, damping=0.0,
+                markerNumbers=[lock_frame, root], nodeNumber=turns, stiffness=0.0, damping=0.0,
                 springTorqueUserFunction=laws[-1])))
     lock = None
     if isinstance(b.latch, S.RigidLatch):

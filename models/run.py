@@ -548,7 +548,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
     spectral_radius = sc.solver.spectral_radius if spectral_radius is None else spectral_radius
     model.set_deployed(locked=False)
     q, v = start_state(model)
-    model.set_initial(q, v)
+    model.set_initial(q, v, fresh=True)
     if sc.solver.explicit:
         check_verlet_step(model, dt)
     else:

@@ -594,7 +594,8 @@ def test_root_angle_is_followed_through_a_half_turn():
     turned backwards by a torque through three turns never latches (it was a false lock-up at
     the wrap, reported FAILED), and an undamped spring relaxed at 2 rad swings the boom to
     ~4 rad and back with its energy kept to the integrator's dissipation (the spring's
-    potential jumped by 12 at the wrap against a total of 2)."""
+    potential jumped by 12 at the wrap against a total of 2); and the same below the lock angle
+    by more than pi."""
     from boomdeploy.models.outputs import simulate_scenario
 
     back = S.Boom(length=1.0, EI=5.0, mass_per_length=1.0, tip_mass=0.5, n_el=4, drive=S.TorqueDrive(-2.0))
@@ -608,6 +609,17 @@ def test_root_angle_is_followed_through_a_half_turn():
     c = r.columns()
     E = c["kinetic_energy"] + c["strain_energy"] + c["spring_energy"]
     assert c["theta[0]"].max() > math.pi + 0.7 and np.max(np.abs(np.diff(c["theta[0]"]))) < 0.05
+    assert np.ptp(E) < 0.01 * E[0]
+    # relaxed at -1 rad: the boom swings to -2 and back, beyond lock_angle - pi = -pi/2, where the
+    # drive's own angle (about the lock direction) wrapped: its torque jumped and the boom spun away
+    # to theta = -35; each drive now measures its angle continuously (assembly, NodeGenericData)
+    for drive in (S.SpringDrive(1.0, neutral=-1.0), S.LawDrive("-1 - theta")):
+        r = simulate_scenario(S.Scenario(hub=S.FixedHub(), booms=(replace(swing, drive=drive),), end=S.End(6.0),
+                                         solver=S.Solver(dt=1e-3)))
+        theta = r.series["theta[0]"]
+        assert theta.min() == pytest.approx(-2.0, abs=0.05) and theta.max() < 1e-9
+    c = r.columns()                      # the law's energy: its potential (1 + theta)^2 / 2 by hand
+    E = c["kinetic_energy"] + c["strain_energy"] + 0.5 * (1 + c["theta[0]"]) ** 2
     assert np.ptp(E) < 0.01 * E[0]
 
 
