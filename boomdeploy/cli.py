@@ -236,16 +236,20 @@ def _simulate(args) -> int:
 
         check_folder("--out", args.out)
     from .compare.files import scenario_record, write_scenario
-    from .models.outputs import check_request, simulate_scenario   # Exudyn only once the command runs
+    from .models.outputs import simulate_scenario   # Exudyn only once the command runs
+    from .scenario import LawFailure
 
     shapes_at = () if args.shapes_at is None else tuple(_grid_number("--shapes-at", x) for x in _items(args.shapes_at))
     if shapes_at and not args.out:
         raise ParameterError("--shapes-at writes the shapes to --out: give --out DIR too")
-    check_request(sc, shapes_at, args.allow_expensive)   # the request's own errors, before the run's
     try:
         result = simulate_scenario(sc, shapes_at=shapes_at, allow_expensive=args.allow_expensive)
-    except ParameterError as err:    # a law or hub motion that failed in the run: its file too
+    except LawFailure as err:    # a law or hub motion that failed in the run: its file too
         raise ParameterError(f"{args.file}: {err}") from None
+    shown = {s.t for s in result.shapes}
+    if len(shown) < len(shapes_at):
+        print(f"boomdeploy: note: {len(shapes_at) - len(shown)} of the --shapes-at instants lie beyond the run's "
+              f"end at t = {result.t[-1]:g} (or share its nearest step): no shape for them", file=sys.stderr)
     # what made it: the scenario itself (its TOML table, so a lost or edited file does not lose
     # it) and the versions, in the printed JSON and in both files
     summary = scenario_record(result, args.nondimensional)

@@ -38,12 +38,17 @@ NAMES.update(abs=abs, min=min, max=max)
 """What an expression may use besides its variables: math's functions and pi, abs, min, max."""
 
 
+class LawFailure(ParameterError):
+    """A law (a drive's, a prescribed hub's) that failed where a run evaluated it: bad input that
+    only running it finds (the CLI names the scenario file before it)."""
+
+
 @dataclass(frozen=True)
 class Expression:
     """A formula over ``variables`` (an expression string, or a Python callable taking them in order).
 
     The string is compiled once; ``__call__`` evaluates it and returns a real float, or raises
-    ParameterError naming ``where`` (e.g. ``boom[1].drive.law``) and the values it was called with:
+    LawFailure naming ``where`` (e.g. ``boom[1].drive.law``) and the values it was called with:
     a law that turns complex or raises says which law it was."""
 
     source: Union[str, Callable]
@@ -77,10 +82,10 @@ class Expression:
             x = float(out)
         except Exception as err:   # a law's own failure: name the law and where it was evaluated
             at = self._at(values)
-            raise ParameterError(f"{self.where} = {self.describe()} failed at {at}: "
-                                 f"{type(err).__name__}: {err}") from None
+            raise LawFailure(f"{self.where} = {self.describe()} failed at {at}: "
+                             f"{type(err).__name__}: {err}") from None
         if not math.isfinite(x):
-            raise ParameterError(f"{self.where} = {self.describe()} is {x} at {self._at(values)}")
+            raise LawFailure(f"{self.where} = {self.describe()} is {x} at {self._at(values)}")
         return x
 
     def _at(self, values) -> str:

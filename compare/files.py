@@ -8,6 +8,7 @@ import json
 import math
 import os
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..case import ParameterError
@@ -127,15 +128,24 @@ def scenario_record(result, nondimensional: bool = False) -> dict:
             "provenance": stamp()}
 
 
+@dataclass(frozen=True)
+class ScenarioFiles:
+    """What ``write_scenario`` wrote: the histories, the summary and the shapes (None: none)."""
+
+    csv: Path
+    json: Path
+    shapes: Path | None
+
+
 def write_scenario(result, base, *, nondimensional: bool = False, every: float | None = None,
-                   label: str | None = None) -> tuple[Path, ...]:
+                   label: str | None = None) -> ScenarioFiles:
     """A scenario's run as BASE.csv (its histories after two comment lines: the provenance stamp,
     with the units, and the scenario's parameters), BASE.json (``scenario_record``) and, where the
     result has boom shapes (simulate_scenario's shapes_at), BASE_shapes.csv (t, boom, node, x, y;
-    the same two comment lines); returns the paths.  every: one CSV row per interval (in the t
-    column's unit, ScenarioResult.sampled), the summary still from every step; label: what made
-    the file, on the provenance line (default "write_scenario NAME"; the CLI's "simulate
-    FILE.toml")."""
+    the same two comment lines; one left by an earlier run is removed where this one has none).
+    every: one CSV row per interval (in the t column's unit, ScenarioResult.sampled), the summary
+    still from every step; label: what made the file, on the provenance line (default
+    "write_scenario NAME"; the CLI's "simulate FILE.toml")."""
     base = Path(base)
     record = scenario_record(result, nondimensional)
     units = ", outputs nondimensional (over the scenario's scales)" if nondimensional else ""
@@ -150,15 +160,17 @@ def write_scenario(result, base, *, nondimensional: bool = False, every: float |
         tables.append(("_shapes.csv", ["t", "boom", "node", "x", "y"],
                        [(s.t / T, s.boom, i, x / L, y / L) for s in result.shapes
                         for i, (x, y) in enumerate(zip(s.x.tolist(), s.y.tolist()))]))
-    paths = []
+    paths = {}
     for suffix, header, rows in tables:
         text = io.StringIO()
         text.write(head)
         w = csv.writer(text, lineterminator="\n")   # the comment lines' ending (csv's default is CRLF)
         w.writerow(header)
         w.writerows(rows)
-        paths.append(base.with_name(base.name + suffix))
-        atomic_write(paths[-1], text.getvalue())
-    paths.insert(1, base.with_name(base.name + ".json"))
-    atomic_write(paths[1], json.dumps(record, indent=2))
-    return tuple(paths)
+        paths[suffix] = base.with_name(base.name + suffix)
+        atomic_write(paths[suffix], text.getvalue())
+    if not result.shapes:
+        base.with_name(base.name + "_shapes.csv").unlink(missing_ok=True)
+    out = ScenarioFiles(csv=paths[".csv"], json=base.with_name(base.name + ".json"), shapes=paths.get("_shapes.csv"))
+    atomic_write(out.json, json.dumps(record, indent=2))
+    return out

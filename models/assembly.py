@@ -9,8 +9,8 @@ Exudyn conventions used here (checked by tests/test_models.py and tests/test_sce
   angle atan2(slope_y, slope_x);
 - ``ObjectConnectorTorsionalSpringDamper`` from a hub marker whose frame (``localHT``) is the
   boom's lock direction in the hub frame measures alpha, the root slope's angle from the lock
-  direction (continuously with a ``NodeGenericData`` of its own, else wrapped to (-pi, pi]), and applies the moment -stiffness (alpha - offset) - damping alpha_dot about +z to
-  the root.  With theta = lock_angle + sense alpha, the spring T = kbar (neutral - theta) -
+  direction (continuously: a ``NodeGenericData`` of its own), and applies the moment
+  -stiffness (alpha - offset) - damping alpha_dot about +z to the root.  With theta = lock_angle + sense alpha, the spring T = kbar (neutral - theta) -
   c theta_dot in the theta sense is offset = sense (neutral - lock_angle); a user torque
   function returns -sense T(theta, theta_dot, t);
 - ``CoordinateConstraint`` holds factor1 q_m1 - q_m0 = offset(t).
@@ -186,9 +186,9 @@ class Model:
     booms: list
     hub_node: int | None     # None: fixed hub (ground)
     hub_sensors: dict        # "pose", "rate" -> sensor numbers (empty for a fixed hub)
+    angles0: np.ndarray      # the connectors' continuous angles at the start (Exudyn's data coordinates)
     spec: object = None
     hub_motion: tuple = ()   # a prescribed hub's HubMotion per coordinate (x, y, angle)
-    angles0: np.ndarray = None   # the drives' continuous angles at the start (Exudyn's data coordinates)
 
     @property
     def boom(self) -> BoomItems:
@@ -205,8 +205,9 @@ class Model:
 
     def set_initial(self, q, v, fresh: bool = False) -> None:
         """Start state of the next solve; also the current one, where Exudyn linearizes.  The
-        drives' continuous angles (data coordinates) go on from the last solve's, which lies within
-        a step of every state a run restarts from; ``fresh``: a run's start, from their start values."""
+        connectors' continuous angles (data coordinates) go on from the last solve's, which lies
+        within two steps of every state a run restarts from (they need only be within pi);
+        ``fresh``: a run's start, from their start values."""
         sd = self.mbs.systemData
         data = self.angles0 if fresh else sd.GetDataCoordinates(configuration=exu.ConfigurationType.Current)
         for c in (exu.ConfigurationType.Initial, exu.ConfigurationType.Current):
@@ -346,6 +347,22 @@ def start_pose(hub):
     return (np.array([f(0.0) for f in fs]), np.array([(f(h) - f(-h)) / (2 * h) for f in fs]))
 
 
+def _angle_node(mbs, b: S.Boom) -> int:
+    """A NodeGenericData that lets a torsional connector of boom b measure alpha continuously,
+    from its start value -sense lock_angle (theta = 0): alone, Exudyn wraps alpha to (-pi, pi]
+    about the lock direction, and the torque of a boom turned beyond lock_angle -+ pi jumped by
+    2 pi k (a spring relaxed at -1 rad sent the boom spinning to theta = -35)."""
+    return mbs.AddNode(NodeGenericData(initialCoordinates=[-b.sense * b.lock_angle], numberOfDataCoordinates=1))
+
+
+def latch_moment(b: BoomItems, torque):
+    """The moment boom b's latch applies to its root, in the sense of theta (M_root's sign), from
+    the latch sensor's TorqueLocal: for the rigid latch's joint that is its reaction on the root,
+    for a spring latch's connector the torque k alpha + c alpha' that enters the root's equations
+    with a minus sign (ODE2 left-hand side).  Arrays too."""
+    return (-1.0 if isinstance(b.boom.latch, S.SpringLatch) else 1.0) * b.sense * np.asarray(torque)
+
+
 def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, ground, explicit) -> BoomItems:
     (x0, y0, phi0), _ = start
     d = b.direction
@@ -384,27 +401,22 @@ def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, ground, e
                                                                                 translation=[0.0, 0.0, 0.0])))
     drives, laws = [], []
     for dr in b.drives:
-        # each drive measures alpha continuously (Exudyn's NodeGenericData for it, from alpha at the
-        # start, -sense lock_angle): alone, alpha is wrapped to (-pi, pi] about the lock direction,
-        # and the torque of a boom turned beyond lock_angle - pi jumped (a spring relaxed at -1
-        # sent the boom spinning)
-        turns = mbs.AddNode(NodeGenericData(initialCoordinates=[-b.sense * b.lock_angle], numberOfDataCoordinates=1))
         if isinstance(dr, S.SpringDrive):   # Exudyn's C++ connector
             drives.append(mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-                markerNumbers=[lock_frame, root], nodeNumber=turns, stiffness=dr.stiffness, damping=dr.damping,
-                offset=b.sense * (dr.relaxed(b.lock_angle) - b.lock_angle))))
+                markerNumbers=[lock_frame, root], nodeNumber=_angle_node(mbs, b), stiffness=dr.stiffness,
+                damping=dr.damping, offset=b.sense * (dr.relaxed(b.lock_angle) - b.lock_angle))))
         elif not isinstance(dr, S.NoDrive):  # torque, law, stop: the drive's torque_at in Python
             laws.append(LawCall(dr, b.lock_angle, b.sense))
             drives.append(mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-                markerNumbers=[lock_frame, root], nodeNumber=turns, stiffness=0.0, damping=0.0,
+                markerNumbers=[lock_frame, root], nodeNumber=_angle_node(mbs, b), stiffness=0.0, damping=0.0,
                 springTorqueUserFunction=laws[-1])))
     lock = None
     if isinstance(b.latch, S.RigidLatch):
         lock = mbs.AddObject(ObjectJointGeneric(markerNumbers=[lock_frame, root],
                                                 constrainedAxes=[0, 0, 0, 0, 0, 1], activeConnector=False))
-    elif isinstance(b.latch, S.SpringLatch):
+    elif isinstance(b.latch, S.SpringLatch):   # (its angle node follows alpha while it is inactive too)
         lock = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-            markerNumbers=[lock_frame, root], stiffness=b.latch.stiffness,
+            markerNumbers=[lock_frame, root], nodeNumber=_angle_node(mbs, b), stiffness=b.latch.stiffness,
             damping=b.latch.damping, activeConnector=False))
     Out = exu.OutputVariableType
     sensors = {"root": _sensor(mbs, SensorNode, nodeNumber=nodes[0], outputVariableType=Out.Coordinates),

@@ -8,15 +8,15 @@ Histories (one value per step, every stage; names with the boom's index in brack
   the tip lags the root's rotation); ``tip_x_hub[i]``, ``tip_y_hub[i]``: the tip relative to the
   hub's reference point, in the hub frame;
 - ``M_root[i]``: root bending moment EI kappa(0) in the theta sense (memo's M_R = EI W_ss(0));
-  ``M_latch[i]``: the same moment the second way, minus the latch's reaction torque (nan before
-  the boom locks and for NoLatch);
+  ``M_latch[i]``: the same moment the second way, the moment the latch applies to the root
+  (assembly.latch_moment; nan before the boom locks and for NoLatch);
 - ``hub_x``, ``hub_y``, ``hub_angle``;
 - ``kinetic_energy``, ``P_x``, ``P_y`` (linear momentum), ``H`` (angular momentum about the
   origin): u^T M v with u the whole system's rigid motions (M is constant for these elements); a
   prescribed hub has no mass, so with one these are the booms' (and tips') alone;
   ``strain_energy`` of the booms (bending EI kappa^2/2 and axial EA eps^2/2 over the cubic
-  Hermite centre line, Gauss quadrature; kappa = r' x r'' / |r'|^2 as Exudyn's) and ``spring_energy`` of the active drive springs, stops
-  and spring latches (torque drives and laws have no potential: their work is the user's to add).
+  Hermite centre line, Gauss quadrature; kappa = r' x r'' / |r'|^2 as Exudyn's) and
+  ``spring_energy`` of the active drive springs, stops and spring latches (torque drives and laws have no potential: their work is the user's to add).
 
 Shapes: node positions of every boom at requested instants (the nearest step).
 Nondimensional values divide by the scenario's Scales (time, length, moment; energy as moment).
@@ -166,11 +166,8 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
 
 
 def _latch_moments(model: A.Model, run: R.Run, t: np.ndarray, stage: np.ndarray, series: dict) -> None:
-    """M_latch: the moment the latch applies to the root in the sense of theta (M_root's sign:
-    the two agree but for the root element's discretisation), from the latch sensors of the
-    stages in which each boom is locked.  Exudyn's TorqueLocal is, for the rigid latch's joint,
-    its reaction on the root, and for a spring latch's connector the torque k alpha + c alpha'
-    that enters the root's equations with a minus sign (ODE2 left-hand side): hence the sign."""
+    """M_latch (assembly.latch_moment: M_root's sign, to which it converges with the mesh) from
+    the latch sensors of the stages in which each boom is locked."""
     for k, st in enumerate(run.stages):
         for b in model.booms:
             if b.index not in st.locked or f"{b.index}.lock" not in st.data:
@@ -178,8 +175,7 @@ def _latch_moments(model: A.Model, run: R.Run, t: np.ndarray, stage: np.ndarray,
             torque = st.data[f"{b.index}.lock"]
             rows = np.flatnonzero(stage == k)
             n = min(len(rows), len(torque))
-            sign = -1.0 if isinstance(b.boom.latch, S.SpringLatch) else 1.0
-            series[f"M_latch[{b.index}]"][rows[:n]] = sign * b.sense * torque[:n, -1]
+            series[f"M_latch[{b.index}]"][rows[:n]] = A.latch_moment(b, torque[:n, -1])
 
 
 def shapes(model: A.Model, states: list, at) -> tuple:

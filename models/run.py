@@ -334,8 +334,7 @@ def _crossing_test(model: A.Model, booms, angles: RootAngles):
             if theta >= b.boom.lock_angle:
                 return True
             now.append(theta)
-        for (*_, b), theta in zip(rows, now):
-            angles.last[b.index] = theta
+        angles.last.update((b.index, theta) for (*_, b), theta in zip(rows, now))
         return False
 
     return crossed
@@ -654,10 +653,10 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
 
 def _append(model, data, t, q, v, solved: bool):
     """The sensor rows of state (q, v) at t added to a stage's records (the located lock-up).
-    The latch torque and root curvature are not functions of (q, v) alone (a rigid latch's is a
-    constraint reaction): they are the last row of the last solve where that solve ended at the
-    located state (``solved``, locate's final step), else the stage's last row (h* = 0: the
-    located state is the start of the step, already recorded)."""
+    The latch torque (a rigid latch's is a constraint reaction, not a function of the state) and,
+    with it, the root curvature sensor's row are the last rows of the last solve where that
+    solve ended at the located state (``solved``, locate's final step), else the stage's last
+    rows (h* = 0: the located state is the start of the step, already recorded)."""
     out = dict(data)
     for b in model.booms:
         for name in ("lock", "curvature"):
@@ -725,12 +724,13 @@ def _histories(model: A.Model, stage: Stage) -> Histories:
 
 def _post_lock(model: A.Model, stage: Stage, window: float, omega_1: float, reduced: int) -> PostLock:
     """M_R / (EI/L) of boom A after lock-up, two ways: EI times the curvature at the root of the
-    first element (memo's M_R = EI W_ss(0)) and minus the lock's reaction torque on the root."""
+    first element (memo's M_R = EI W_ss(0)) and the moment the latch applies to the root
+    (assembly.latch_moment)."""
     b = model.boom
     kappa, torque = stage.data[f"{b.index}.curvature"], stage.data[f"{b.index}.lock"]
     scale = b.boom.EI / b.boom.length
     M_R = -b.sense * b.boom.EI * kappa[:, 1] / scale
-    M_lock = b.sense * torque[:, -1] / scale
+    M_lock = A.latch_moment(b, torque[:, -1]) / scale
     if not (np.all(np.isfinite(M_R)) and np.all(np.isfinite(M_lock))):
         raise RunFailure(Failure.BLOW_UP, "post-lock-up motion is not finite")
     info = {"omega_1": omega_1, "M_R_peak_lock_torque": float(np.max(np.abs(M_lock))),

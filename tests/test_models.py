@@ -131,15 +131,19 @@ def test_latch_energy_loss_shrinks_with_refinement():
     assert losses[0] > losses[1] > losses[2] > 0
 
 
-def test_two_root_moments_agree():
+@pytest.mark.parametrize("latch, last", [(Latch(), 5e-3), (Latch(50.0, 0.0), 1e-2)])
+def test_two_root_moments_agree(latch, last):
+    """EI kappa at the root and the moment the latch applies there (rigid, or an undamped spring:
+    a damper's torque c theta' jumps at engagement, the curvature cannot; the spring latch's had
+    the opposite sign, a difference of twice the peak)."""
     diffs = []
     for n in (4, 8, 16):
-        pl = deploy(Case(k=0.1, zeta=0.02), n_el=n, dtau=1e-3, post_lock_periods=1.5).post_lock
+        pl = deploy(Case(k=0.1, zeta=0.02), n_el=n, dtau=1e-3, post_lock_periods=1.5, latch=latch).post_lock
         assert pl.M_R_peak > 0.1
         diffs.append(pl.info["M_R_max_difference"] / pl.M_R_peak)
     # EI kappa at the element end converges as the mesh is refined, the reaction with it
     assert diffs[2] < diffs[1] < diffs[0]
-    assert diffs[2] < 5e-3
+    assert diffs[2] < last
 
 
 def test_agrees_with_memo_reduced_model_at_small_k():

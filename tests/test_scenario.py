@@ -153,7 +153,9 @@ def test_a_run_is_saved_from_python_with_what_made_it(tmp_path):
     sc = S.Scenario(hub=S.FixedHub(), booms=(boom(drive=S.LawDrive(push), latch=S.NoLatch()),), end=S.End(0.2),
                     solver=S.Solver(dt=1e-2))
     r = simulate_scenario(sc)
-    csv_path, json_path = write_scenario(r, tmp_path / "run", every=0.05)
+    files = write_scenario(r, tmp_path / "run", every=0.05)
+    csv_path, json_path = files.csv, files.json
+    assert files.shapes is None and not (tmp_path / "run_shapes.csv").exists()
     record = json.loads(json_path.read_text())
     assert record["parameters"]["boom"][0]["drive"]["law"] == {"python_function": push.__qualname__}
     assert record["provenance"]["boomdeploy"] and record["outputs"] == r.summary()["outputs"]
@@ -635,3 +637,28 @@ def test_shapes_at_one_instant_or_several_within_the_run():
                          ([0.1, 5.0], "got 5"), ("soon", "shapes_at must be a number")):
         with pytest.raises(ParameterError, match=message):
             simulate_scenario(sc, shapes_at=bad)
+
+
+def test_a_spring_latch_and_verlet_measure_their_angle_continuously():
+    """A soft spring latch (k = 0.3) that a torque-driven boom overshoots beyond lock angle + pi:
+    its torque stays the law -k (theta - lock) and the locked boom keeps its energy (the latch's
+    angle wrapped there: its torque jumped by 2 pi k and the boom spun to theta = 10).  Velocity
+    Verlet, which runs no Newton iteration, follows a spring relaxed at 3 rad through theta = 6
+    with its energy kept to its own order."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    b = S.Boom(length=1.0, EI=5.0, mass_per_length=1.0, tip_mass=0.5, n_el=4, drive=S.TorqueDrive(1.0),
+               latch=S.SpringLatch(0.3, 0.0))
+    c = simulate_scenario(S.Scenario(hub=S.FixedHub(), booms=(b,), end=S.End(8.0), solver=S.Solver(dt=1e-3))).columns()
+    post = c["stage"] >= 1
+    theta = c["theta[0]"][post]
+    assert theta.max() > b.lock_angle + math.pi + 0.02 and theta.min() < b.lock_angle - 0.3
+    np.testing.assert_allclose(c["M_latch[0]"][post], -0.3 * (theta - b.lock_angle), rtol=0, atol=1e-12)
+    E = (c["kinetic_energy"] + c["strain_energy"] + c["spring_energy"])[post]
+    assert np.ptp(E) < 0.01 * E[0]
+    swing = S.Boom(length=1.0, EI=5.0, mass_per_length=1.0, tip_mass=0.5, n_el=4, EA=2e3, latch=S.NoLatch(),
+                   drive=S.SpringDrive(1.0, neutral=3.0))
+    c = simulate_scenario(S.Scenario(hub=S.FixedHub(), booms=(swing,), end=S.End(6.0),
+                                     solver=S.Solver(dt=4e-4, method="verlet"))).columns()
+    E = c["kinetic_energy"] + c["strain_energy"] + c["spring_energy"]
+    assert c["theta[0]"].max() == pytest.approx(6.0, abs=0.1) and np.ptp(E) < 0.005 * E[0]
