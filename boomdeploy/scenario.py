@@ -722,6 +722,8 @@ def read(path) -> Scenario:
             text = f.read().decode("utf-8")
     except OSError as err:
         raise ParameterError(f"cannot read scenario file {path}: {err.strerror}") from None
+    except UnicodeDecodeError as err:   # TOML is UTF-8 (a file saved as UTF-16, say)
+        raise ParameterError(f"{path}: not a TOML file: not UTF-8 text ({err.reason} at byte {err.start})") from None
     return loads(text, source=str(path))
 
 
@@ -756,6 +758,9 @@ def to_dict(s: Scenario, name_functions: bool = False) -> dict:
             "boom": [table(b, f"boom[{i}]") for i, b in enumerate(s.booms)]}
 
 
+_TOML_ESCAPES = {"\\": "\\\\", '"': '\\"', "\n": "\\n", "\t": "\\t", "\r": "\\r"}
+
+
 def _value(v) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
@@ -763,8 +768,9 @@ def _value(v) -> str:
         return str(v)
     if isinstance(v, float):
         return ("inf" if v > 0 else "-inf") if math.isinf(v) else repr(v)   # repr: round-trips exactly
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, str):   # a TOML basic string: backslash, quote and every control character escaped
+        return '"' + "".join(_TOML_ESCAPES.get(c) or (f"\\u{ord(c):04x}" if ord(c) < 0x20 or ord(c) == 0x7f else c)
+                             for c in v) + '"'
     if isinstance(v, list):
         return "[" + ", ".join(_value(x) for x in v) + "]"
     raise ParameterError(f"no TOML form for {v!r}")

@@ -172,5 +172,5 @@ def write_scenario(result, base, *, nondimensional: bool = False, every: float |
     if not result.shapes:
         base.with_name(base.name + "_shapes.csv").unlink(missing_ok=True)
     out = ScenarioFiles(csv=paths[".csv"], json=base.with_name(base.name + ".json"), shapes=paths.get("_shapes.csv"))
-    atomic_write(out.json, json.dumps(record, indent=2))
+    atomic_write(out.json, json.dumps(record, indent=2) + "\n")
     return out

@@ -212,7 +212,8 @@ def check_cost(case: Case, first: Discretisation, *, tau_max: float, post_lock_p
     costs = [R.estimated_cost(case, n_el=d.n_el, dtau=d.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
                               full=full) for d in runs]
     steps, cost = max(c[1] for c in costs), sum(c[0] for c in costs)
-    R.check_budget(steps, cost, allow_expensive, step=f"dtau = {first.dtau:g}",
+    coordinates = 4 * (first.n_el + 1) * (2 if full else 1) + 3   # the booms' nodes and the hub, at most
+    R.check_budget(steps, cost, coordinates, allow_expensive, step=f"dtau = {first.dtau:g}",
                    run=f"{first} up to tau_max = {tau_max:g}{', with the companion run' if estimate else ''}")
 
 

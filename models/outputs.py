@@ -220,12 +220,14 @@ def step_warnings(sc: S.Scenario) -> tuple[Caveat, ...]:
 def check_cost(sc: S.Scenario, allow_expensive: bool = False) -> None:
     """Refuse, before anything is built, a scenario Exudyn cannot count (more than 2^31 - 1 steps)
     or, unless ``allow_expensive``, one beyond run.COST_LIMIT element-steps (every boom's n_el
-    times the steps to end.time, + end.after with an end event): each step's state is kept for the
-    outputs, ~64 bytes an element-step, 3 GiB at the limit."""
+    times the steps to end.time, + end.after with an end event: each step's state is kept for the
+    outputs, ~64 bytes an element-step, 3 GiB at the limit) or with a dense linearisation beyond
+    run.DENSE_LIMIT (``run.check_budget``)."""
     horizon = sc.end.time + (sc.end.after if sc.end.event else 0.0)
     steps = math.ceil(horizon / sc.dt)
     n_el = sum(b.n_el for b in sc.booms)
-    R.check_budget(steps, steps * n_el, allow_expensive, step=f"solver.dt = {sc.dt:g} to t = {horizon:g}",
+    R.check_budget(steps, steps * n_el, 3 + sum(4 * (b.n_el + 1) for b in sc.booms), allow_expensive,
+                   step=f"solver.dt = {sc.dt:g} to t = {horizon:g}",
                    run=f"{steps:.3g} steps of {n_el} elements (every boom's n_el), each step's state kept")
 
 
@@ -237,7 +239,7 @@ def check_request(sc: S.Scenario, shapes_at=(), allow_expensive: bool = False) -
     horizon, what = (sc.end.time + sc.end.after, "end.time + end.after") if sc.end.event else (sc.end.time, "end.time")
     late = [x for x in at if not 0 <= x <= horizon]
     if late:
-        raise ParameterError(f"shapes_at must be in [0, {what} = {horizon:g}], got {late[0]:g}")
+        raise ParameterError(f"shapes_at must be in [0, {what} = {horizon!r}], got {late[0]!r}")
     check_cost(sc, allow_expensive)
     return at
 

@@ -48,19 +48,33 @@ COST_LIMIT = 5e7        # element-steps beyond which a run needs allow_expensive
                         # bound (n_el = 16, dtau = 1e-3, tau_max = 10), ~4 min at the ~5 us an
                         # element-step costs (bench/bench_models.py, table 2: us/step/n_el)
 MAX_STEPS = 2**31 - 1   # Exudyn counts steps in a 32-bit int: more wrap round to nonsense times
+DENSE_LIMIT = 2.0**31   # bytes of Exudyn's dense M, K, D beyond which a run needs allow_expensive:
+                        # ~9500 coordinates (2300 elements; the default run has 68)
 
 
-def check_budget(steps: int, cost: float, allow_expensive: bool, *, step: str, run: str) -> None:
+def check_budget(steps: int, cost: float, coordinates: int, allow_expensive, *, step: str, run: str) -> None:
     """Refuse, before anything is built, a run of ``steps`` steps Exudyn cannot count (more than
-    MAX_STEPS in one solve) or, unless ``allow_expensive``, one of ``cost`` element-steps beyond
-    COST_LIMIT.  step: the step size that makes the steps ("dtau = 1e-09"); run: what is run."""
+    MAX_STEPS in one solve) or, unless ``allow_expensive`` (a bool), one of ``cost``
+    element-steps beyond COST_LIMIT or of so many ODE2 ``coordinates`` that the dense matrices of
+    Exudyn's linearisation (mass matrix, start accelerations, latch: M, K, D, 24 bytes each per
+    coordinate squared) pass DENSE_LIMIT (n_el 20000 crashed Exudyn with a segmentation fault).
+    step: the step size that makes the steps ("dtau = 1e-09"); run: what is run."""
+    if not isinstance(allow_expensive, (bool, np.bool_)):
+        raise ParameterError(f"allow_expensive must be True or False, got {allow_expensive!r}")
     if steps > MAX_STEPS:
         raise ParameterError(f"{step} makes {steps:.3g} steps, more than Exudyn's step counter holds "
                              f"({MAX_STEPS}): raise it")
-    if cost > COST_LIMIT and not allow_expensive:
-        raise ParameterError(f"{run}: an estimated {cost:.3g} element-steps, {cost / COST_LIMIT:.2g}x the "
+    dense = 24.0 * coordinates**2
+    if allow_expensive:
+        return
+    if cost > COST_LIMIT:
+        raise ParameterError(f"{run}: an estimated {cost:.3g} element-steps, {cost / COST_LIMIT:.3g}x the "
                              f"{COST_LIMIT:.0e} allowed without allow_expensive=True (CLI: --allow-expensive); at "
                              f"~5 us each, {5e-6 * cost / 60:.0f} min")
+    if dense > DENSE_LIMIT:
+        raise ParameterError(f"{run}: {coordinates} coordinates make Exudyn's dense linearisation "
+                             f"{dense / 2**30:.3g} GiB, more than the {DENSE_LIMIT / 2**30:.0f} GiB allowed without "
+                             f"allow_expensive=True (CLI: --allow-expensive): fewer elements")
 
 
 def residual_floor(sc: S.Scenario) -> float:
@@ -195,6 +209,15 @@ def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
                                          f"{model.mbs.systemData.GetTime():.6g}: {solver.GetErrorString()}".strip())
 
 
+def user_step(on_step, mbs, t, time_word="t") -> bool:
+    """The user's post-step function ``on_step(mbs, t)``: False ends the run, anything else goes
+    on; one that raises is bad input (S.LawFailure naming it and t), not a solver failure."""
+    try:
+        return on_step(mbs, t) is not False
+    except Exception as err:
+        raise S.LawFailure(f"on_step failed at {time_word} = {t:.6g}: {type(err).__name__}: {err}") from None
+
+
 class StepWatch:
     """Post-step function: counts steps shorter than dtau (Exudyn's fallback halving), stops the
     run at a wall-clock deadline, on Ctrl-C (``Sigint``), or when ``go_on(q)`` is False (q: ODE2
@@ -207,7 +230,7 @@ class StepWatch:
         self.sd, self.dtau, self.tau1, self.deadline, self.go_on, self.on_step = \
             model.mbs.systemData, dtau, tau1, deadline, go_on, on_step
         self.restart, self.time_word = restart, time_word(model)
-        self.t_last, self.reduced, self.timeout, self.user_stop = None, 0, False, False
+        self.t_last, self.reduced, self.timeout, self.user_stop, self.user_error = None, 0, False, False, None
         self.sigint, self.start = Sigint(), time.perf_counter()
 
     def __call__(self, mbs, t):
@@ -222,9 +245,15 @@ class StepWatch:
             return False
         if self.go_on is not None and not self.go_on(self.sd.GetODE2Coordinates()):
             return False      # a crossing (that step is redone) or a blow-up: not a kept step
-        if self.on_step is not None and not (start and self.restart) and self.on_step(mbs, t) is False:
-            self.user_stop = True
-            return False
+        if self.on_step is not None and not (start and self.restart):
+            try:
+                go = user_step(self.on_step, mbs, t, self.time_word)
+            except S.LawFailure as err:   # raised by solve once Exudyn returns (it would wrap it)
+                self.user_error = err
+                return False
+            if not go:
+                self.user_stop = True
+                return False
         return True
 
     def solve(self, model, ss) -> None:
@@ -235,6 +264,8 @@ class StepWatch:
             _solve(model, ss, self.sigint)
         finally:
             model.mbs.SetPostStepUserFunction(0)
+        if self.user_error is not None:
+            raise self.user_error
 
     def stopped_at(self) -> str:
         """Where a wall-clock stop happened: the last step's time (``time_word``; from the post-step
@@ -541,6 +572,8 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
     located lock-up (before the latch's jump); never for the trial steps that locate a lock-up,
     a step that is redone, nor the restart after a latch.  Returning False ends the run there
     (Run.ended "stopped"); None or True goes on."""
+    if on_step is not None and not callable(on_step):
+        raise ParameterError(f"on_step must be a function on_step(mbs, t), got {on_step!r}")
     sc = model.scenario
     end = sc.end if end is None else end
     dt = sc.dt if dt is None else dt
@@ -633,7 +666,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
                 check_lock_rate(theta_dot, _LOCK_RESOLUTION, f"boom {b.index}'s lock angle {b.boom.lock_angle:.6g}")
             except RunFailure as err:
                 raise _partial(err, stages, lockups, info, None, t, frozenset(locked)) from None
-        if on_step is not None and on_step(model.mbs, t_lock) is False:   # the located state is current
+        if on_step is not None and not user_step(on_step, model.mbs, t_lock, time_word(model)):   # the located state is current
             ended = "stopped"
             break
         ss = settings(dt, t_lock, t_lock + 1.0, spectral_radius, scenario=model.scenario)

@@ -189,7 +189,7 @@ def test_shapes_are_written_with_the_units_and_what_made_them(capsys, tmp_path):
     assert main(["simulate", str(EXAMPLES / "tri_boom.toml"), "--shapes-at", "0.5"]) == 2
     assert "give --out DIR" in capsys.readouterr().err
     assert main(["simulate", str(EXAMPLES / "tri_boom.toml"), "--out", str(tmp_path), "--shapes-at", "9"]) == 2
-    assert "shapes_at must be in [0, end.time + end.after = 3.5], got 9" in capsys.readouterr().err
+    assert "shapes_at must be in [0, end.time + end.after = 3.5], got 9.0" in capsys.readouterr().err
 
 
 def test_a_run_beyond_the_cost_guard_is_refused_before_it_is_built(capsys, tmp_path):
@@ -204,6 +204,13 @@ def test_a_run_beyond_the_cost_guard_is_refused_before_it_is_built(capsys, tmp_p
     with pytest.raises(S.ParameterError, match="more than Exudyn's step counter"):
         check_cost(replace(sc, end=S.End(1e7), solver=replace(sc.solver, dt=1e-3)), allow_expensive=True)
     check_cost(sc)                                                       # the file itself is cheap
+    wide = replace(sc, end=S.End(1.0), solver=replace(sc.solver, dt=0.5),
+                   booms=(replace(sc.booms[0], n_el=20000),) + sc.booms[1:])      # 4e4 element-steps only,
+    with pytest.raises(S.ParameterError, match=r"80047 coordinates make Exudyn's dense linearisation 143 GiB"):
+        check_cost(wide)                                                 # but it crashed Exudyn
+    for truthy in ("no", 1, None):
+        with pytest.raises(S.ParameterError, match="allow_expensive must be True or False"):
+            check_cost(sc, allow_expensive=truthy)
     long_ = tmp_path / "long.toml"
     long_.write_text((EXAMPLES / "tri_boom.toml").read_text().replace("time = 3.0", "time = 1e6"))
     assert main(["simulate", str(long_)]) == 2

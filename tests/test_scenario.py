@@ -634,7 +634,7 @@ def test_shapes_at_one_instant_or_several_within_the_run():
     (one,) = simulate_scenario(sc, shapes_at=0.1).shapes
     assert one.t == pytest.approx(0.1) and len(one.x) == sc.booms[0].n_el + 1
     for bad, message in ((-0.1, r"shapes_at must be in \[0, end.time = 0.2\], got -0.1"),
-                         ([0.1, 5.0], "got 5"), ("soon", "shapes_at must be a number")):
+                         ([0.1, 5.0], "got 5"), (0.2000001, "got 0.2000001"), ("soon", "shapes_at must be a number")):
         with pytest.raises(ParameterError, match=message):
             simulate_scenario(sc, shapes_at=bad)
 
@@ -662,3 +662,33 @@ def test_a_spring_latch_and_verlet_measure_their_angle_continuously():
                                      solver=S.Solver(dt=4e-4, method="verlet"))).columns()
     E = c["kinetic_energy"] + c["strain_energy"] + c["spring_energy"]
     assert c["theta[0]"].max() == pytest.approx(6.0, abs=0.1) and np.ptp(E) < 0.005 * E[0]
+
+
+def test_a_users_post_step_function_that_is_no_function_or_fails_is_named():
+    """on_step = 3, or one that raises: a ParameterError naming on_step (and t), not FAILED with
+    Exudyn's wrapped traceback as the reason."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    sc = S.Scenario(hub=S.FixedHub(), booms=(boom(),), end=S.End(1.0), solver=S.Solver(dt=1e-2))
+    with pytest.raises(ParameterError, match=r"on_step must be a function on_step\(mbs, t\), got 3"):
+        simulate_scenario(sc, on_step=3)
+
+    def fails(mbs, t):
+        if t > 0.25:
+            raise RuntimeError("sensor offline")
+
+    with pytest.raises(S.LawFailure, match=r"^on_step failed at t = 0.26: RuntimeError: sensor offline$"):
+        simulate_scenario(sc, on_step=fails)
+
+
+@pytest.mark.parametrize("text", ["2*(pi/2 - theta\n) - 0.1*theta_dot", "1 - theta\t"])
+def test_any_valid_scenario_is_written_as_toml_that_reads_back(tmp_path, text):
+    """Strings with newlines, tabs and control characters are escaped (write succeeded, read then
+    failed on the raw newline); a file that is not UTF-8 text is named, as other bad files are."""
+    sc = S.Scenario(hub=S.FixedHub(), end=S.End(1.0), name="bell\x07 and del\x7f\nsecond line",
+                    booms=(boom(drive=S.LawDrive(text)),))
+    S.write(sc, tmp_path / "s.toml")
+    assert S.read(tmp_path / "s.toml") == sc
+    (tmp_path / "u16.toml").write_bytes('[hub]\nkind = "fixed"\n'.encode("utf-16"))
+    with pytest.raises(ParameterError, match=r"u16\.toml: not a TOML file: not UTF-8 text"):
+        S.read(tmp_path / "u16.toml")
