@@ -674,7 +674,7 @@ def test_a_users_post_step_function_that_is_no_function_or_fails_is_named():
         simulate_scenario(sc, on_step=3)
 
     def fails(mbs, t):
-        if t > 0.25:
+        if t > 0.255:      # the first step after 0.25 (a step's time may be 0.25 + round-off)
             raise RuntimeError("sensor offline")
 
     with pytest.raises(S.LawFailure, match=r"^on_step failed at t = 0.26: RuntimeError: sensor offline$"):
