@@ -303,6 +303,9 @@ def test_si_scenario_is_the_memo_scenario_times_its_scales():
     si = simulate_scenario(si_scenario(BOOM, n_el=4, tau_max=5.0, dtau=2e-3))
     a, b = nd.columns(), si.columns(nondimensional=True)
     for name in a:
+        if np.isnan(a[name]).all():          # M_latch: the run ends at the lock-up, before any latch reading
+            assert np.isnan(b[name]).all(), name
+            continue
         scale = max(1.0, np.nanmax(np.abs(a[name])))
         np.testing.assert_allclose(b[name], a[name], rtol=0, atol=2e-6 * scale, err_msg=name)
     (x,), (y,) = nd.lockups, si.lockups
