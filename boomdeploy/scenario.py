@@ -543,6 +543,12 @@ class End:
             raise ParameterError(f"{where}.event must be one of {EVENTS[1:]} or absent, got {self.event!r}")
         object.__setattr__(self, "after", nonnegative(f"{where}.after", self.after))
 
+    @property
+    def horizon(self) -> float:
+        """The latest time a run can reach: ``time``, + ``after`` with an event (which may come at
+        ``time``)."""
+        return self.time + (self.after if self.event else 0.0)
+
 
 @dataclass(frozen=True)
 class Scales:

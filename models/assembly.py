@@ -10,9 +10,10 @@ Exudyn conventions used here (checked by tests/test_models.py and tests/test_sce
 - ``ObjectConnectorTorsionalSpringDamper`` from a hub marker whose frame (``localHT``) is the
   boom's lock direction in the hub frame measures alpha, the root slope's angle from the lock
   direction (continuously: a ``NodeGenericData`` of its own), and applies the moment
-  -stiffness (alpha - offset) - damping alpha_dot about +z to the root.  With theta = lock_angle + sense alpha, the spring T = kbar (neutral - theta) -
-  c theta_dot in the theta sense is offset = sense (neutral - lock_angle); a user torque
-  function returns -sense T(theta, theta_dot, t);
+  -stiffness (alpha - offset) - damping alpha_dot about +z to the root.  With theta =
+  lock_angle + sense alpha, the spring T = kbar (neutral - theta) - c theta_dot in the theta
+  sense is offset = sense (neutral - lock_angle); a user torque function returns
+  -sense T(theta, theta_dot, t);
 - ``CoordinateConstraint`` holds factor1 q_m1 - q_m0 = offset(t).
 - the tip's rotary inertia J is a constant mass J on both tip slope coordinates: the kinetic
   energy J |slope'|^2 / 2 is J phi'^2 / 2 while the slope keeps unit length (an inextensible

@@ -16,7 +16,8 @@ Histories (one value per step, every stage; names with the boom's index in brack
   prescribed hub has no mass, so with one these are the booms' (and tips') alone;
   ``strain_energy`` of the booms (bending EI kappa^2/2 and axial EA eps^2/2 over the cubic
   Hermite centre line, Gauss quadrature; kappa = r' x r'' / |r'|^2 as Exudyn's) and
-  ``spring_energy`` of the active drive springs, stops and spring latches (torque drives and laws have no potential: their work is the user's to add).
+  ``spring_energy`` of the active drive springs, stops and spring latches (torque drives and
+  laws have no potential: their work is the user's to add).
 
 Shapes: node positions of every boom at requested instants (the nearest step).
 Nondimensional values divide by the scenario's Scales (time, length, moment; energy as moment).
@@ -223,11 +224,10 @@ def check_cost(sc: S.Scenario, allow_expensive: bool = False) -> None:
     times the steps to end.time, + end.after with an end event: each step's state is kept for the
     outputs, ~64 bytes an element-step, 3 GiB at the limit) or with a dense linearisation beyond
     run.DENSE_LIMIT (``run.check_budget``)."""
-    horizon = sc.end.time + (sc.end.after if sc.end.event else 0.0)
-    steps = math.ceil(horizon / sc.dt)
+    steps = math.ceil(sc.end.horizon / sc.dt)
     n_el = sum(b.n_el for b in sc.booms)
     R.check_budget(steps, steps * n_el, 3 + sum(4 * (b.n_el + 1) for b in sc.booms), allow_expensive,
-                   step=f"solver.dt = {sc.dt:g} to t = {horizon:g}",
+                   step=f"solver.dt = {sc.dt:g} to t = {sc.end.horizon:g}",
                    run=f"{steps:.3g} steps of {n_el} elements (every boom's n_el), each step's state kept")
 
 
@@ -236,10 +236,10 @@ def check_request(sc: S.Scenario, shapes_at=(), allow_expensive: bool = False) -
     (one or several, in [0, end.time], or to end.time + end.after with an end event; returned as
     a tuple) and the cost (``check_cost``)."""
     at = tuple(R.real("shapes_at", x) for x in np.atleast_1d(np.asarray(shapes_at, dtype=object)))
-    horizon, what = (sc.end.time + sc.end.after, "end.time + end.after") if sc.end.event else (sc.end.time, "end.time")
-    late = [x for x in at if not 0 <= x <= horizon]
+    late = [x for x in at if not 0 <= x <= sc.end.horizon]
     if late:
-        raise ParameterError(f"shapes_at must be in [0, {what} = {horizon!r}], got {late[0]!r}")
+        what = "end.time + end.after" if sc.end.event else "end.time"
+        raise ParameterError(f"shapes_at must be in [0, {what} = {sc.end.horizon!r}], got {late[0]!r}")
     check_cost(sc, allow_expensive)
     return at
 

@@ -64,9 +64,9 @@ def check_budget(steps: int, cost: float, coordinates: int, allow_expensive, *, 
     if steps > MAX_STEPS:
         raise ParameterError(f"{step} makes {steps:.3g} steps, more than Exudyn's step counter holds "
                              f"({MAX_STEPS}): raise it")
-    dense = 24.0 * coordinates**2
     if allow_expensive:
         return
+    dense = 24.0 * coordinates**2
     if cost > COST_LIMIT:
         raise ParameterError(f"{run}: an estimated {cost:.3g} element-steps, {cost / COST_LIMIT:.3g}x the "
                              f"{COST_LIMIT:.0e} allowed without allow_expensive=True (CLI: --allow-expensive); at "
