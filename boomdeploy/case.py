@@ -36,6 +36,22 @@ def real(name: str, value, allow_inf: bool = False) -> float:
     return x
 
 
+REPRESENTABLE = (2.0**-511, 2.0**511)
+"""The range of a case's nonzero parameters (about 1.5e-154 to 6.7e153): within it the product
+and the ratio of any two, which the equations form (k m_T, 3/k, m_R/m_T, ...), are normal finite
+doubles; outside it they underflow to subnormals or zero (k = 1e-320 gave a history of repeated
+zeros) or overflow to inf."""
+
+
+def representable(name: str, x: float, zero: bool = False) -> float:
+    """``x`` if it lies within REPRESENTABLE (or is 0, where ``zero`` allows it), else a ParameterError."""
+    lo, hi = REPRESENTABLE
+    if not (lo <= abs(x) <= hi or (zero and x == 0)):
+        raise ParameterError(f"{name} must be {'0 or ' if zero else ''}within [{lo:.3g}, {hi:.3g}] in magnitude: "
+                             f"beyond it products and ratios of two parameters leave double precision, got {x:g}")
+    return x
+
+
 def positive(name: str, value, allow_inf: bool = False) -> float:
     x = real(name, value, allow_inf)
     if x <= 0:
@@ -59,6 +75,21 @@ def rigid_tau_D(zeta: float) -> float:
     return (math.pi / 2 + math.asin(zeta)) / math.sqrt(1 - zeta**2)
 
 
+TAU_MAX_MIN = 1e-6
+"""The shortest no-lock-up limit an engine takes: by tau = 1e-6 the root has turned only
+theta = (pi/2)(1 - cos tau) ~ 8e-13 from rest, and a shorter run's states and times sink into the
+round-off of the start (tau_max = 1e-300 gave histories of repeated zero times)."""
+
+
+def check_tau_max(name: str, value) -> float:
+    """A no-lock-up limit: a finite number >= TAU_MAX_MIN, else a ParameterError naming it."""
+    x = positive(name, value)
+    if x < TAU_MAX_MIN:
+        raise ParameterError(f"{name} must be >= {TAU_MAX_MIN:g} (before it theta has not left rest beyond "
+                             f"round-off), got {x:g}")
+    return x
+
+
 TAU_LIMIT_FACTOR = 3.0
 """The no-lock-up limit is at least this many damped rigid lock-up times (rigid_tau_D): a free
 hub only shortens the rigid time, and flexible booms below the threshold lock within a few
@@ -75,12 +106,14 @@ class Case:
     zeta: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "k", positive("k", self.k))
-        object.__setattr__(self, "m_T", nonnegative("m_T", self.m_T))
-        object.__setattr__(self, "m_R", positive("m_R", self.m_R, allow_inf=True))
+        object.__setattr__(self, "k", representable("k", positive("k", self.k)))
+        object.__setattr__(self, "m_T", representable("m_T", nonnegative("m_T", self.m_T), zero=True))
+        m_R = positive("m_R", self.m_R, allow_inf=True)
+        object.__setattr__(self, "m_R", m_R if math.isinf(m_R) else representable("m_R", m_R))
         zeta = nonnegative("zeta", self.zeta)
         if zeta >= 1:
             raise ParameterError(f"zeta must be < 1 (under-damped pendulum mode), got {zeta}")
+        representable("zeta", zeta, zero=True)
         object.__setattr__(self, "zeta", zeta)
 
     @property

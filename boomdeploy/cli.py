@@ -16,7 +16,7 @@ import threading
 import warnings
 from contextlib import contextmanager
 
-from .case import Case, ParameterError, positive
+from .case import Case, ParameterError, check_tau_max, positive
 
 
 def _number(text: str) -> float:
@@ -50,7 +50,8 @@ def _given(args) -> dict:
 
 def _add_allow_expensive(p: argparse.ArgumentParser) -> None:
     p.add_argument("--allow-expensive", dest="allow_expensive", action="store_true",
-                   help="Exudyn: run even where the estimated cost (elements x steps) is far beyond the usual")
+                   help="run even where the estimated CPU time passes the cost guard's budgets (a point: "
+                        "250 s; a command's points together: 30 min; docs/schema.md); default off")
 
 
 def _add_quiet(p: argparse.ArgumentParser) -> None:
@@ -69,6 +70,8 @@ class _Parser(argparse.ArgumentParser):
 ENGINE_WORDS = ("comma-separated engine words: levels, ritz[:modes=N], exudyn[:n_el=N:dtau=D], mujoco[:n=N:dt=D], installed "
                 "plug-in names, package.module:callable[:opt=val...] (docs/engines.md)")
 FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta"}
+NAMED = {**FLAGS, "tau_max": "--tau-max", "post_lock_periods": "--post-lock"}
+"""The option an error names by the parameter its message begins with."""
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -149,6 +152,7 @@ def _parser() -> argparse.ArgumentParser:
                       "refined discretisation (default 3; 0: none)")
     cert.add_argument("--no-plots", action="store_true", help="no history plots")
     _add_quiet(cert)
+    _add_allow_expensive(cert)
 
     rep = sub.add_parser("reproduce", help="regenerate the memo's figures 3-9, check its claims, and more")
     rep.add_argument("--out", default="out", help="output folder (default out/); its cache/ makes reruns cheap")
@@ -167,13 +171,15 @@ NOT_CERTIFIED = 5
 def _run(args) -> int:
     case = Case(**_given(args))
     _check_post_lock(args.post_lock)
+    if args.tau_max is not None:
+        check_tau_max("tau_max", args.tau_max)
     from .words import check_word
 
     try:
         check_word(args.model)              # an unknown word before the engines (and numpy) load
     except ParameterError as exc:
         raise ParameterError(f"argument --model: {exc}") from None
-    from .compare.engines import ExudynEngine, get_engine, safe_run
+    from .compare.engines import ExudynEngine, check_points, get_engine, safe_run
     from .compare.plugins import as_engine
 
     if args.modes is not None and args.model != "ritz":
@@ -184,8 +190,7 @@ def _run(args) -> int:
                               allow_expensive=args.allow_expensive, **tol)
     else:
         given = [flag for flag, v in (("--n-el", args.n_el), ("--dtau", args.dtau), ("--tol-tau-D", args.tol_tau_D),
-                                      ("--tol-w-lock", args.tol_w_lock),
-                                      ("--allow-expensive", args.allow_expensive or None)) if v is not None]
+                                      ("--tol-w-lock", args.tol_w_lock)) if v is not None]
         if given:
             raise ParameterError(f"{', '.join(given)}: only for --model exudyn, not "
                                  f"{args.model!r}")
@@ -196,6 +201,7 @@ def _run(args) -> int:
                 engine = as_engine(engine, **changes)
         except ParameterError as exc:
             raise ParameterError(f"argument --model: {exc}") from None
+    check_points([(engine, case)], allow_expensive=args.allow_expensive, command="run")
     with _ctrl_c_ends_a_compiled_solve(engine):
         summary = {**safe_run(engine, case).summary(), "engine": _describe(engine)}
     if args.json:
@@ -239,7 +245,8 @@ def _simulate(args) -> int:
     from .models.outputs import simulate_scenario   # Exudyn only once the command runs
     from .scenario import LawFailure
 
-    shapes_at = () if args.shapes_at is None else tuple(_grid_number("--shapes-at", x) for x in _items(args.shapes_at))
+    shapes_at = () if args.shapes_at is None else tuple(_grid_number("--shapes-at", x)
+                                                        for x in _items(args.shapes_at, "--shapes-at"))
     if shapes_at and not args.out:
         raise ParameterError("--shapes-at writes the shapes to --out: give --out DIR too")
     try:
@@ -305,9 +312,16 @@ def _grid_number(flag: str, text: str) -> float:
     return x
 
 
-def _items(text: str) -> list[str]:
-    """The items of a comma-separated list (--models, --cases), blanks dropped."""
-    return [w.strip() for w in text.split(",") if w.strip()]
+def _items(text: str, flag: str) -> list[str]:
+    """The items of a comma-separated list (--models, --cases, --values, --shapes-at): an empty or
+    a repeated item is refused by ``flag`` (a slip, which the list would silently drop or run twice)."""
+    items = [w.strip() for w in text.split(",")]
+    if "" in items:
+        raise ParameterError(f"{flag}: an empty item in {text!r}")
+    repeated = sorted({w for w in items if items.count(w) > 1})
+    if repeated:
+        raise ParameterError(f"{flag}: {', '.join(map(repr, repeated))} given more than once in {text!r}")
+    return items
 
 
 def _engines(text: str, post_lock, allow_expensive: bool = False):
@@ -316,10 +330,8 @@ def _engines(text: str, post_lock, allow_expensive: bool = False):
     from .compare import get_engine
     from .compare.engines import ExudynEngine
 
-    engines = [get_engine(w, post_lock_periods=post_lock) for w in _items(text)]
-    if allow_expensive:
-        if not any(isinstance(e, ExudynEngine) for e in engines):
-            raise ParameterError("--allow-expensive: only for the exudyn model, not in --models")
+    engines = [get_engine(w, post_lock_periods=post_lock) for w in _items(text, "--models")]
+    if allow_expensive:      # the full model keeps a guard of its own inside deploy
         engines = [dataclasses.replace(e, allow_expensive=True) if isinstance(e, ExudynEngine) else e
                    for e in engines]
     return engines
@@ -336,12 +348,15 @@ def _compare(args) -> int:
     engines = _engines(args.models, args.post_lock, args.allow_expensive)
     if len(engines) < 2:
         raise ParameterError("--models needs at least two models to compare")
+    from .compare.engines import check_points
+
+    check_points([(e, case) for e in engines], allow_expensive=args.allow_expensive, command="compare")
     results, rows = compare_case(case, engines)
     names = [e.name for e in engines]
     if len(set(names)) < len(names):   # one engine with other options: the rows name the words typed
         import dataclasses
 
-        words = _items(args.models)
+        words = _items(args.models, "--models")
         rows = [dataclasses.replace(r, model=words[i + 1], against=words[0]) for i, r in enumerate(rows)]
         results = [dataclasses.replace(r, model=w) for r, w in zip(results, words)]
     meta = {"case": case.as_dict(), "reference": engines[0].name, "engines": [_describe(e) for e in engines],
@@ -358,7 +373,10 @@ def _compare(args) -> int:
 
 def _grid(args) -> list[float]:
     if args.values is not None:
-        vals = [_grid_number("--values", v) for v in args.values.split(",") if v.strip()]
+        vals = [_grid_number("--values", v) for v in _items(args.values, "--values")]
+        repeated = sorted({v for v in vals if vals.count(v) > 1})
+        if repeated:                  # 1 and 1.0: the same point twice
+            raise ParameterError(f"--values: {', '.join(f'{v:g}' for v in repeated)} given more than once")
     else:
         flag = "--logspace" if args.logspace else "--linspace"
         import numpy as np
@@ -416,7 +434,7 @@ def _sweep(args) -> int:
         cases = [Case(**{**base, args.param: v}) for v in vals]
     check_folder("--cache", args.cache)
     result = sweep(engines, cases, cache_dir=args.cache, refresh=args.no_cache, workers=args.workers,
-                   scheduler=args.scheduler, progress=not args.quiet)
+                   scheduler=args.scheduler, progress=not args.quiet, allow_expensive=args.allow_expensive)
     meta = {"sweep": {"param": args.param, "values": vals, "models": [e.key for e in engines],
                       "engines": [_describe(e) for e in engines], **{
         k: (v if v != math.inf else "inf") for k, v in base.items()}}}
@@ -447,6 +465,7 @@ def _certify(args) -> int:
         engine = get_engine(args.engine)
     except ParameterError as exc:
         raise ParameterError(f"argument SPEC: {exc}") from None
+    cases = None if args.cases is None else _items(args.cases, "--cases")
     from .compare.files import check_folder
 
     check_folder("--out", args.out)     # before the runs, not after them
@@ -455,8 +474,8 @@ def _certify(args) -> int:
 
         matplotlib.use("Agg")          # files only: the CLI chooses the backend, the package never does
     say = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
-    cases = None if args.cases is None else _items(args.cases)
-    cert = certify(engine, cases=cases, workers=args.workers, convergence=args.convergence, progress=say)
+    cert = certify(engine, cases=cases, workers=args.workers, convergence=args.convergence, progress=say,
+                   allow_expensive=args.allow_expensive)
     report = write_report(cert, args.out, plots=not args.no_plots)
     print(cert.summary())
     print(f"report: {report} and {report.with_suffix('.html')}")
@@ -513,7 +532,7 @@ def main(argv=None) -> int:
                     "reproduce": _reproduce, "simulate": _simulate}[args.command](args)
     except ParameterError as exc:
         name = str(exc).split()[0]
-        where = f"argument {FLAGS[name]}: " if name in FLAGS else ""
+        where = f"argument {NAMED[name]}: " if name in NAMED else ""
         print(f"boomdeploy: error: {where}{exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -45,7 +45,7 @@ from dataclasses import dataclass
 
 from ..case import Case, ParameterError
 from ..result import QUANTITIES, Deployment, Status
-from .engines import safe_run
+from .engines import check_points, safe_run
 from .match import PairErrors, pair_errors, to_frame
 from .plugins import describe
 
@@ -283,17 +283,21 @@ def load_reference():
 
 
 def certify(engine, *, reference=None, cases: list[str] | None = None, workers: int | None = None,
-            convergence: int | None = None, progress=None) -> Certificate:
+            convergence: int | None = None, progress=None, allow_expensive: bool = False) -> Certificate:
     """Certify ``engine`` on the reference cases (all, or those named in ``cases``).
 
     reference: a sequence of reference cases (default: the project's table); workers: processes
     (default: all cores); convergence: how many cases to rerun on ``engine.refined()`` (default
     CONVERGENCE_CASES; 0: none; engines without ``refined`` have none); progress: a callable
-    given one line per stage."""
+    given one line per stage; allow_expensive: run beyond the cost guard (boomdeploy.cost), which
+    judges the cases' runs before the first one."""
     start = time.perf_counter()
     refs = tuple(reference) if reference is not None else load_reference()
     where = "given by the caller" if reference is not None else "boomdeploy.compare.reference"
     if cases is not None:
+        repeated = sorted({c for c in cases if list(cases).count(c) > 1})
+        if repeated:
+            raise ParameterError(f"reference case(s) {repeated} given more than once")
         known = {r.name: r for r in refs}
         unknown = [c for c in cases if c not in known]
         if unknown:
@@ -306,10 +310,12 @@ def certify(engine, *, reference=None, cases: list[str] | None = None, workers: 
         raise ParameterError(f"workers must be >= 1, got {workers}")
     if convergence is not None and (isinstance(convergence, bool) or not isinstance(convergence, int) or convergence < 0):
         raise ParameterError(f"convergence (reference cases rerun refined) must be a whole number >= 0, got {convergence!r}")
+    tasks = [(with_post_lock(engine, r.post_lock_periods), r.case) for r in refs]
+    check_points(tasks, allow_expensive=allow_expensive, command=f"certify {engine.name}")
     say = progress or (lambda line: None)
     say(f"certifying {engine.name} on {len(refs)} reference case{'s' if len(refs) > 1 else ''} "
         f"({workers} worker{'s' if workers > 1 else ''})")
-    runs = run_all([(with_post_lock(engine, r.post_lock_periods), r.case) for r in refs], workers)
+    runs = run_all(tasks, workers)
     reports = tuple(judge(r, res, s, asked=r.post_lock_periods is None or takes_post_lock(engine, r.post_lock_periods))
                     for r, (res, s) in zip(refs, runs))
     conv: tuple[Convergence, ...] = ()

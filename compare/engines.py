@@ -5,7 +5,8 @@ compare/ knows engines only through this interface:
     engine.name   a short label ("f4", "exudyn", "mycode")
     engine.key    a stable string of name, options and version: the cache key
     engine(case)  -> boomdeploy.Deployment
-    engine.check(case)  optional: ParameterError before a sweep starts (e.g. a cost guard)
+    engine.check(case)  optional: ParameterError before a sweep starts (what the engine cannot run)
+    engine.cost(case)   optional: the expected boomdeploy.cost.Cost, for the cost guard
 
 and, optionally, ``engine.version`` (written into tables and reports; compare/plugins.py
 ``engine_version``), ``engine.post_lock_periods`` and ``engine.refined()`` (the same engine on a
@@ -19,11 +20,13 @@ Dask workers.  Every result passes the schema check (compare/schema.py) in ``saf
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 from dataclasses import dataclass, field
 from typing import Callable, Protocol
 
-from ..case import Case, ParameterError
+from ..case import Case, ParameterError, check_tau_max
+from ..cost import Cost, check, check_sample
 from ..provenance import stamp
 from ..result import Deployment
 
@@ -63,6 +66,8 @@ class ReducedEngine:
 
         check_level(self.level)
         check_modes(self.level, self.modes)
+        if self.tau_max is not None:
+            check_tau_max("tau_max", self.tau_max)
 
     @property
     def name(self) -> str:
@@ -79,11 +84,30 @@ class ReducedEngine:
             options["modes"] = self.modes
         return _key(self.name, options, self.version)
 
+    @functools.cached_property
+    def _tolerances(self):
+        from ..reduced import default_tolerances
+
+        return dataclasses.replace(default_tolerances(self.level), tau_max=self.tau_max)
+
+    def check(self, case: Case) -> None:
+        """A case whose deployment would take more steps than the solver's max_steps."""
+        from ..reduced.cost import check
+
+        tol = self._tolerances
+        check(case, self.level, modes=self.modes, tau_max=tol.limit(case), max_steps=tol.max_steps)
+
+    def cost(self, case: Case) -> Cost:
+        from ..reduced.cost import estimate
+
+        return estimate(case, self.level, modes=self.modes, tau_max=self._tolerances.limit(case),
+                        post_lock_periods=self.post_lock_periods)[1]
+
     def __call__(self, case: Case) -> Deployment:
-        from ..reduced import default_tolerances, deploy
+        from ..reduced import deploy
 
         return deploy(case, self.level, post_lock_periods=self.post_lock_periods, modes=self.modes,
-                      tol=dataclasses.replace(default_tolerances(self.level), tau_max=self.tau_max))
+                      tol=self._tolerances)
 
 
 @dataclass(frozen=True)
@@ -111,6 +135,11 @@ class ExudynEngine:
         from ..models.accuracy import plan
 
         plan(case, **self._options())
+
+    def cost(self, case: Case) -> Cost:
+        from ..models.accuracy import plan
+
+        return plan(case, **{**self._options(), "allow_expensive": True}).cost   # the guard is check_points'
 
     @property
     def version(self) -> str:
@@ -197,17 +226,12 @@ def get_engine(spec: str, *, post_lock_periods: float | None = None) -> Engine:
     "exudyn[:n_el=32:dtau=5e-4]" (options: the fields of ExudynEngine), "mujoco[:n=20:dt=1e-4]",
     an installed plug-in's name or "package.module:callable[:opt=val...]" (compare/plugins.py)."""
     from ..reduced.levels import BY_NAME
-    from .plugins import is_import_word, plugin
+    from .plugins import is_import_word, parse_options, plugin
 
     if is_import_word(spec):
         return plugin(spec, post_lock_periods=post_lock_periods)
     name, *opts = spec.strip().split(":")
-    options = {}
-    for item in filter(None, opts):
-        k, sep, v = item.partition("=")
-        if not sep:
-            raise ParameterError(f"engine option must be name=value, got {item!r} in {spec!r}")
-        options[k.strip()] = _option(v.strip())
+    options = parse_options(opts, spec, _option)
     if name in BY_NAME:
         known = BY_NAME[name].options
         unknown = set(options) - set(known)
@@ -247,3 +271,24 @@ def safe_run(engine: Engine, case: Case) -> Deployment:
         return Deployment(case, engine.name, Status.FAILED, f"engine {engine.name!r} raised "
                           f"{type(exc).__name__}: {exc}", failure=Failure.EXCEPTION)
     return checked(engine.name, case, result)
+
+
+def point_costs(points):
+    """(label, Cost) of each point, after its engine's own ``check``; engines without ``cost`` left out."""
+    for engine, case in points:
+        own = getattr(engine, "check", None)
+        if own is not None:
+            own(case)
+        estimate = getattr(engine, "cost", None)
+        if estimate is not None:
+            yield (f"{engine.name} at k = {case.k:g}, m_T = {case.m_T:g}, m_R = {case.m_R:g}, "
+                   f"zeta = {case.zeta:g}", estimate(case))
+
+
+def check_points(points, *, allow_expensive: bool = False, command: str = "this command") -> float:
+    """Every (engine, case) point's own ``check`` and the cost guard over their estimates
+    (boomdeploy.cost; a sample first when there are many).  Returns the estimated CPU seconds of
+    the points together."""
+    points = list(points)
+    check_sample(points, point_costs, allow_expensive=allow_expensive, command=command)
+    return check(point_costs(points), len(points), allow_expensive=allow_expensive, command=command)

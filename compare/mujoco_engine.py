@@ -55,7 +55,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..case import Case, ParameterError, positive
+from ..case import Case, ParameterError, check_tau_max, positive, rigid_tau_D
+from ..cost import Cost, rayleigh_frequency
 from ..result import (Deployment, Failure, Histories, PostLock, RunFailure, Status, check_lock_rate, check_periods,
                       fragile_passage)
 
@@ -71,6 +72,10 @@ POST_LOCK_STABILITY = 0.1   # post-lock-up step: dt omega_max at most this, or t
 MAX_HALVINGS = 3      # of the default step, when the energy grows (UnstableStep)
 TAU_LIMIT_FLOOR = 10.0  # no-lock-up limit at least this (as the Exudyn model: models/accuracy.py)
 BLOW_UP = 1e3          # |w/L| beyond this: the motion blew up
+MAX_HINGES = 490       # the MJCF nests a body per hinge, and MuJoCo's XML parser (tinyxml2) takes at most
+                       # 500 levels: 494 hinges parse with a fixed hub and a tip mass, 495 do not; a free hub
+                       # and the tip body add one level each (n = 1e8 ended in a RecursionError)
+SECONDS_PER_HINGE_STEP = 1e-6   # CPU s of one RK4 step per hinge (0.86-1.5 us at n = 20, 40: bench/bench_cost.py)
 
 
 def _xml(case: Case, n: int, dt: float, locked: bool) -> str:
@@ -446,12 +451,15 @@ class MujocoEngine:
     def __post_init__(self):
         if self.n is not None and (isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 2):
             raise ParameterError(f"n (elastic hinges of the mujoco chain) must be a whole number >= 2, got {self.n!r}")
+        if self.n is not None and self.n > MAX_HINGES:
+            raise ParameterError(f"n (elastic hinges of the mujoco chain) must be at most {MAX_HINGES}, got {self.n}: "
+                                 "MuJoCo's model file nests a body per hinge, and its parser takes 500 levels")
         if isinstance(self.refinement, bool) or not isinstance(self.refinement, int) or self.refinement < 0:
             raise ParameterError(f"refinement must be a whole number >= 0, got {self.refinement!r}")
         if self.dt is not None:
             positive("dt", self.dt)
         if self.tau_max is not None:
-            positive("tau_max", self.tau_max)
+            check_tau_max("tau_max", self.tau_max)
         positive("dtau_out", self.dtau_out)
         positive("wall_limit", self.wall_limit)
         if self.post_lock_periods is not None:
@@ -497,6 +505,25 @@ class MujocoEngine:
     def hinges(self, case: Case) -> int:
         """N for ``case``: n, or default_hinges(k), times 2**refinement."""
         return (default_hinges(case.k) if self.n is None else self.n) * 2 ** self.refinement
+
+    def check(self, case: Case) -> None:
+        """A chain MuJoCo cannot read (more than MAX_HINGES hinges, refinement included)."""
+        if self.hinges(case) > MAX_HINGES:
+            raise ParameterError(f"the mujoco chain would have {self.hinges(case)} hinges (refinement "
+                                 f"{self.refinement}), more than the {MAX_HINGES} MuJoCo's model file can nest")
+
+    def cost(self, case: Case) -> Cost:
+        """RK4 steps to LOCK_FACTOR rigid lock-up times (or tau_max), then the post-lock window."""
+        from ..reduced.cost import LOCK_FACTOR
+
+        self.check(case)
+        h = self.step(case)
+        tau_max = case.tau_limit(TAU_LIMIT_FLOOR) if self.tau_max is None else self.tau_max
+        tau = min(tau_max, LOCK_FACTOR * rigid_tau_D(case.zeta))
+        if self.post_lock_periods is not None:
+            tau += self.post_lock_periods * 2 * math.pi / rayleigh_frequency(case)
+        n = self.hinges(case)
+        return Cost.of_steps(tau / h, n * SECONDS_PER_HINGE_STEP, f"mujoco with {n} hinges: ~{tau / h:.3g} RK4 steps")
 
     def step(self, case: Case) -> float:
         """The RK4 step for ``case``: dt, or min(DT_MAX, STABILITY / omega_max)."""

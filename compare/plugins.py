@@ -41,13 +41,17 @@ def _value(text: str):
         return text           # plug-in options may be words (a solver's name)
 
 
-def _options(items: list[str], spec: str) -> dict:
+def parse_options(items: list[str], spec: str, value=_value) -> dict:
+    """The ``name=value`` options after an engine word's first field, each value read by ``value``;
+    an option named twice is refused (the later one silently won)."""
     options = {}
     for item in filter(None, items):
         k, sep, v = item.partition("=")
         if not sep or not k.strip():
             raise ParameterError(f"engine option must be name=value, got {item!r} in {spec!r}")
-        options[k.strip()] = _value(v.strip())
+        if k.strip() in options:
+            raise ParameterError(f"engine option {k.strip()!r} given more than once in {spec!r}")
+        options[k.strip()] = value(v.strip())
     return options
 
 
@@ -66,7 +70,7 @@ def plugin(spec: str, *, post_lock_periods: float | None = None):
         except Exception as exc:
             raise ParameterError(f"the plug-in {name!r} ({eps[name].value}) does not load: "
                                  f"{type(exc).__name__}: {exc}") from None
-    options = _options(items, text)
+    options = parse_options(items, text)
     for reserved, why in (("name", "the engine's name is the word's"),
                           ("post_lock_periods", "it is set by --post-lock and, in certify, by the reference's window")):
         if reserved in options:

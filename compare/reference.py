@@ -286,7 +286,9 @@ def build(out: str | Path, *, workers: int | None = None, cache_dir: str | Path 
     old = {c["name"]: c for c in json.loads(out.read_text())["cases"]} if only else {}
     todo = [(name, c) for name, c in CASES if not only or name in only]
     engine = ReferenceEngine()
-    res = sweep([engine], [c for _, c in todo], cache_dir=cache_dir, workers=workers, progress=progress)
+    # the table's converged runs are costly by design (docs/reference.md): no cost guard
+    res = sweep([engine], [c for _, c in todo], cache_dir=cache_dir, workers=workers, progress=progress,
+                allow_expensive=True)
     new = {name: {"name": name, "result": row} for (name, _), row in zip(todo, res.rows)}
     doc = {"what": "boomdeploy reference table: converged Exudyn answers with error bars",
            "method": __doc__.split("Method.")[1].strip(),

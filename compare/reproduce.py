@@ -118,9 +118,11 @@ class Run:
             self._pool = None
 
     def sweep(self, engines, cases):
-        """The rows of a cached sweep, counted in the current stage of the run's progress."""
+        """The rows of a cached sweep, counted in the current stage of the run's progress; the plan is
+        the project's own and fixed (its cost is measured in docs/reproduce.md), so the cost guard,
+        which keeps a user's grid from starting work they did not mean, is lifted."""
         return sweep(engines, cases, cache_dir=self.out / "cache", workers=self.n_workers,
-                     progress=self.progress, pool=self.pool).rows
+                     progress=self.progress, pool=self.pool, allow_expensive=True).rows
 
     def deployments(self, pairs) -> list:
         """Whole Deployments (histories included) of (engine, case) pairs, for the figures that plot

@@ -28,7 +28,8 @@ from dataclasses import dataclass
 from ..case import Case, ParameterError
 from ..result import QUANTITIES
 from .cache import Cache
-from .engines import Engine, safe_run
+from ..cost import check_allow, check_sample
+from .engines import Engine, check_points, point_costs, safe_run
 from .progress import Progress, counting
 from .plugins import engine_version
 
@@ -163,26 +164,26 @@ class SweepResult:
 def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathLike | None = None,
           workers: int | None = None, scheduler: str | None = None, progress: Progress | bool = True,
           chunk: int | None = None, refresh: bool = False,
-          pool: ProcessPoolExecutor | None = None) -> SweepResult:
+          pool: ProcessPoolExecutor | None = None, allow_expensive: bool = False) -> SweepResult:
     """Every engine on every case.  workers: processes of a local pool (default: all cores; 1
     runs in this process); pool: a pool of ``workers`` processes to use instead of a new one (a
     job of many sweeps keeps one: its workers load each compiled level once, not once a sweep;
     its owner ends it, also on an error); scheduler: the address of a Dask distributed scheduler instead;
     refresh: compute every point again (the cache is written, not read); progress: a Progress
     whose current stage counts these points (compare/progress.py), True for a display of this
-    sweep alone, False for none.  Before the first point: each engine's optional ``check(case)``
-    (e.g. the Exudyn cost guard) and the cache folder's writability, so a sweep that cannot
-    finish does not start."""
+    sweep alone, False for none.  Before the first point: each engine's optional ``check(case)``,
+    the cost guard over the points still to compute (boomdeploy.cost; ``allow_expensive`` lifts
+    its budgets) and the cache folder's writability, so a sweep that cannot finish does not start."""
     points = [Point(e, c) for c in cases for e in engines]
+    # a command far over the budget is refused from a sample before a million keys are hashed
+    check_sample([(p.engine, p.case) for p in points], point_costs, allow_expensive=allow_expensive,
+                 command="the sweep")
     keys = [p.key for p in points]                 # a hash each: computed once
     unique = dict(zip(keys, points))
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     if workers < 1:
         raise ParameterError(f"workers must be >= 1, got {workers}")
-    for p in unique.values():
-        check = getattr(p.engine, "check", None)
-        if check is not None:
-            check(p.case)
+    check_allow(allow_expensive)
     cache = Cache.open(cache_dir) if cache_dir is not None else None
     done: dict[str, dict] = {}
     if cache is not None and not refresh:
@@ -192,6 +193,8 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
                 done[key] = r
     cached = len(done)
     todo = [(key, p) for key, p in unique.items() if key not in done]
+    check_points([(p.engine, p.case) for _, p in todo], allow_expensive=allow_expensive,
+                 command="the sweep")
     size = chunk or max(1, min(64, len(todo) // (32 * workers)))   # ~32 chunks a worker: a short tail
     n_chunks = -(-len(todo) // size)
     # strided, not contiguous: neighbouring points cost alike (small k is slow), so this balances

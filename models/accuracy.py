@@ -25,6 +25,7 @@ import time
 from dataclasses import dataclass, replace
 
 from boomdeploy.case import Case, ParameterError, positive
+from boomdeploy.cost import POINT_OVERHEAD, Cost
 from boomdeploy.result import QUANTITIES, SAFETY, Caveat, Concern, Deployment, Errors
 
 from . import build as B
@@ -39,6 +40,14 @@ RESOLUTION = 1e4
 (run.residual_floor): Newton's absolute tolerance sits 10x above that floor, so the root's
 acceleration is resolved to ~1e-3 relative.  Measured: below a ratio of ~2e2 tau_D departs from
 the rigid limit by ~1e-3 (k = 1e-8, n_el = 32)."""
+
+
+K_PER_ELEMENT = 2.0
+"""The largest k per element of the finest mesh: the release's root curvature k pi/2 (over L) turns
+the tangent by k pi / (2 n_el) across an element, and a cubic ANCF cable element, whose slopes are
+its nodal coordinates, represents less than a half turn (pi).  Measured at the default 128: k = 100
+converges (docs/models.md), k = 300 lost its lock-up crossing, k = 3000 and 1e5 "locked" with error
+bars of 72 % and 170 % of tau_D, k = 1e12 ended past pi/2 (a broken result)."""
 
 
 @dataclass(frozen=True)
@@ -189,25 +198,41 @@ def plan(case: Case, *, n_el: int | None = None, dtau: float | None = None, tol:
             f"k = {case.k:g} is below what the full model resolves at n_el = {first.n_el}: the driving "
             f"torque k pi/2 is within {RESOLUTION:g}x of the round-off of the elastic forces; the boom is "
             "rigid there to |w/L| ~ k, use the rigid level (--model rigid)")
-    check_cost(case, first, tau_max=tau_max, post_lock_periods=post_lock_periods, full=full, estimate=estimate,
-               allow_expensive=allow_expensive)
-    return Plan(first, tau_max, base)
+    finest = max(first.n_el, tol.max_n_el)
+    if case.k > K_PER_ELEMENT * finest:
+        raise ParameterError(
+            f"k = {case.k:g} is above what the full model resolves with at most {finest} elements: the root's "
+            f"curvature at release, k pi/2 over L, turns the boom's tangent by k pi / (2 n_el) = "
+            f"{case.k * math.pi / (2 * finest):.3g} rad across one element, beyond the half turn a cubic cable "
+            f"element represents; k <= {K_PER_ELEMENT:g} n_el (raise tol.max_n_el or --n-el)")
+    element_steps = check_cost(case, first, tau_max=tau_max, post_lock_periods=post_lock_periods, full=full,
+                               estimate=estimate, allow_expensive=allow_expensive)
+    return Plan(first, tau_max, base, element_steps)
 
 
 @dataclass(frozen=True)
 class Plan:
-    """What ``plan`` chose: the answer's first discretisation, the no-lock-up limit, the base Spec."""
+    """What ``plan`` chose: the answer's first discretisation, the no-lock-up limit, the base Spec,
+    and the element-steps its runs are estimated to take (``check_cost``)."""
 
     first: Discretisation
     tau_max: float
     spec: B.Spec
+    element_steps: float
+
+    @property
+    def cost(self) -> Cost:
+        """The expected CPU cost of the planned runs (boomdeploy.cost)."""
+        return Cost(POINT_OVERHEAD + R.SECONDS_PER_ELEMENT_STEP * self.element_steps,
+                    f"exudyn from {self.first}: ~{self.element_steps:.3g} element-steps")
 
 
 def check_cost(case: Case, first: Discretisation, *, tau_max: float, post_lock_periods: float | None,
-               full: bool, estimate: bool, allow_expensive: bool) -> None:
+               full: bool, estimate: bool, allow_expensive: bool) -> float:
     """Refuse, before anything is built, a run Exudyn cannot count (more than 2^31 - 1 steps in one
     stage) or, unless ``allow_expensive``, one estimated beyond run.COST_LIMIT element-steps:
-    the answer's run and its companion (a refinement beyond them is bounded by tol.wall)."""
+    the answer's run and its companion (a refinement beyond them is bounded by tol.wall).
+    Returns their element-steps."""
     runs = (first, first.coarser()) if estimate else (first,)
     costs = [R.estimated_cost(case, n_el=d.n_el, dtau=d.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
                               full=full) for d in runs]
@@ -215,6 +240,7 @@ def check_cost(case: Case, first: Discretisation, *, tau_max: float, post_lock_p
     coordinates = 4 * (first.n_el + 1) * (2 if full else 1) + 3   # the booms' nodes and the hub, at most
     R.check_budget(steps, cost, coordinates, allow_expensive, step=f"dtau = {first.dtau:g}",
                    run=f"{first} up to tau_max = {tau_max:g}{', with the companion run' if estimate else ''}")
+    return cost
 
 
 def _answer(fine: Deployment, e: Errors | None, d: Discretisation, caveats, started) -> Deployment:

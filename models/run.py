@@ -28,7 +28,8 @@ from scipy.sparse import csc_matrix
 from scipy.sparse.linalg import splu
 
 from boomdeploy import scenario as S
-from boomdeploy.case import Case, ParameterError, positive, real
+from boomdeploy.case import Case, ParameterError, check_tau_max, positive, real
+from boomdeploy.cost import POINT_BUDGET, rayleigh_frequency
 from boomdeploy.result import (Deployment, Failure, Histories, LockUp, PostLock, RunFailure, Status, check_lock_rate,
                                check_periods, fragile_passage)
 
@@ -44,9 +45,10 @@ _NEWTON_ATOL = 1e-10    # Newton absolute tolerance (Exudyn default), raised to 
 _FLOOR_FACTOR = 10.0    # absolute tolerance / estimated round-off floor of the residual
 WALL_LIMIT = 600.0      # s: default wall-clock guard of one deployment run
 _MAX_HALVINGS = 6       # fallback step halvings of a step whose Newton diverges
-COST_LIMIT = 5e7        # element-steps beyond which a run needs allow_expensive: 300x the default run's
-                        # bound (n_el = 16, dtau = 1e-3, tau_max = 10), ~4 min at the ~5 us an
-                        # element-step costs (bench/bench_models.py, table 2: us/step/n_el)
+SECONDS_PER_ELEMENT_STEP = 5e-6   # CPU s an element-step costs (bench/bench_models.py, table 2: us/step/n_el)
+COST_LIMIT = POINT_BUDGET / SECONDS_PER_ELEMENT_STEP
+                        # 5e7 element-steps beyond which a run needs allow_expensive: 300x the default
+                        # run's bound (n_el = 16, dtau = 1e-3, tau_max = 10)
 MAX_STEPS = 2**31 - 1   # Exudyn counts steps in a 32-bit int: more wrap round to nonsense times
 DENSE_LIMIT = 2.0**31   # bytes of Exudyn's dense M, K, D beyond which a run needs allow_expensive:
                         # ~9500 coordinates (2300 elements; the default run has 68)
@@ -70,7 +72,7 @@ def check_budget(steps: int, cost: float, coordinates: int, allow_expensive, *, 
     if cost > COST_LIMIT:
         raise ParameterError(f"{run}: an estimated {cost:.3g} element-steps, {cost / COST_LIMIT:.3g}x the "
                              f"{COST_LIMIT:.0e} allowed without allow_expensive=True (CLI: --allow-expensive); at "
-                             f"~5 us each, {5e-6 * cost / 60:.0f} min")
+                             f"~5 us each, {SECONDS_PER_ELEMENT_STEP * cost / 60:.0f} min")
     if dense > DENSE_LIMIT:
         raise ParameterError(f"{run}: {coordinates} coordinates make Exudyn's dense linearisation "
                              f"{dense / 2**30:.3g} GiB, more than the {DENSE_LIMIT / 2**30:.0f} GiB allowed without "
@@ -852,7 +854,7 @@ def _lock_fields(model: A.Model, run: Run) -> dict:
 def check_run(*, dtau, tau_max, post_lock_periods, spectral_radius, wall_limit=WALL_LIMIT) -> None:
     """Validate the run options; the message names the parameter."""
     positive("dtau", dtau)
-    if dtau >= real("tau_max", tau_max):
+    if dtau >= check_tau_max("tau_max", tau_max):
         raise ParameterError(f"dtau must be < tau_max = {tau_max:g}, got {dtau:g}")
     if post_lock_periods is not None:
         check_periods("post_lock_periods", post_lock_periods)
@@ -864,14 +866,10 @@ def check_run(*, dtau, tau_max, post_lock_periods, spectral_radius, wall_limit=W
 def estimated_cost(case: Case, *, n_el: int, dtau: float, tau_max: float,
                    post_lock_periods: float | None = None, full: bool = False) -> tuple[float, float]:
     """(element-steps, the longest stage's step count) of a run at most: deployment up to tau_max,
-    then the post-lock window.  The window uses Rayleigh's first frequency of a cantilever with a
-    tip mass, omega_1^2 = 3 EI / (L^3 (m_tip + 0.2357 m_boom)) (Blevins, Formulas for Natural
-    Frequency and Mode Shape, table 8-1), in tau units Omega_1^2 = 3 H1 / (k (m_T + 0.2357)):
-    within 3 % of the locked boom's for m_T = 0, exact as m_T grows."""
+    then the post-lock window (boomdeploy.cost.rayleigh_frequency)."""
     steps = tau_max / dtau
     post = 0.0
     if post_lock_periods is not None:
-        omega_1 = math.sqrt(3 * case.H1 / (case.k * (case.m_T + 0.2357)))
-        post = post_lock_periods * 2 * math.pi / omega_1 / dtau
+        post = post_lock_periods * 2 * math.pi / rayleigh_frequency(case) / dtau
     return (2 if full else 1) * n_el * (steps + post), max(steps, post)
 

@@ -18,6 +18,7 @@ Fields of a ``Level``:
 - ``memo``       one of the memo's approximation levels of figs 5b, 6b (linear, f1..f4)
 - ``printed``    the memo's equations as printed where they differ from the derivation (errata)
 - ``options``    engine options it takes (``ritz:modes=8``)
+- ``flexible``   whether the boom bends (False: w = 0, no flexural mode sets the step)
 - ``doc``        one line: what it is, with the memo's equation numbers
 """
 from __future__ import annotations
@@ -42,6 +43,7 @@ class Level:
     printed: bool = False
     dashed: bool = False
     options: tuple = ()
+    flexible: bool = True
 
 
 REGISTRY = (
@@ -55,14 +57,14 @@ REGISTRY = (
     Level("f4", "$f_4$", "tab:red", "f3 + the first-order structural terms, inextensible (A10)",
           energy=BOTH, momentum=True, memo=True),
     Level("rigid", "rigid boom", "tab:gray", "w = 0, eq (7) derived", energy=BOTH, momentum=True,
-          dashed=True),
+          dashed=True, flexible=False),
     Level("ritz", "ritz, N modes", "tab:cyan", "geometrically exact inextensible boom, N clamped-free "
           "modes of its angle field (beyond the memo)", equations="ritz", energy=BOTH, momentum=True,
           options=("modes",)),
     Level("f4-printed", "$f_4$, (A10) as printed", "tab:orange", "f4 with (A10) as printed (errata E3; "
           "its v row is f4's)", momentum=True, printed=True, dashed=True),
     Level("rigid-printed", "eq (7) as printed", "tab:gray", "eq (7) as printed (errata E4)", printed=True,
-          dashed=True),
+          dashed=True, flexible=False),
 )
 
 BY_NAME = {lv.name: lv for lv in REGISTRY}

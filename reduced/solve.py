@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..case import Case, ParameterError, positive
+from ..case import Case, ParameterError, check_tau_max, positive
 from ..result import (Caveat, Concern, Deployment, Failure, Histories, RunFailure, Status, check_lock_rate,
                       fragile_passage)
 from ._generated import SYSTEM_ID, SYSTEMS
@@ -44,7 +44,7 @@ class Tolerances:
         for name in ("rtol", "atol", "w_max", "dtau_out", "max_steps"):
             positive(name, getattr(self, name))
         if self.tau_max is not None:
-            positive("tau_max", self.tau_max)
+            check_tau_max("tau_max", self.tau_max)
 
     def limit(self, case: Case) -> float:
         return case.tau_limit(TAU_LIMIT_FLOOR) if self.tau_max is None else self.tau_max

@@ -20,6 +20,7 @@ from pathlib import Path
 import pytest
 
 from boomdeploy import Case, Deployment, ParameterError, Status
+from boomdeploy.compare.engines import ReducedEngine
 from boomdeploy.cli import EXIT, main
 from boomdeploy.compare import Adapter, ExudynEngine, get_engine, sweep
 from boomdeploy.compare.cache import Cache, CacheWarning, _digest
@@ -447,8 +448,6 @@ def test_a_wall_clock_stop_reports_the_tau_it_reached():
 @pytest.mark.parametrize("args,flag", [
     (["run", "--model", "f4", "--k", "1", "--n-el", "8"], "--n-el"),
     (["run", "--model", "rigid", "--k", "1", "--dtau", "1e-4"], "--dtau"),
-    (["run", "--model", "f4", "--k", "1", "--allow-expensive"], "--allow-expensive"),
-    (["sweep", "--models", "f4", "--values", "1", "--allow-expensive"], "--allow-expensive"),
     (["sweep", "--param", "k", "--k", "1", "--values", "1,2"], "--k is swept"),
     (["sweep", "--param", "m_T", "--m-T", "2", "--k", "1", "--values", "1,2"], "--m-T is swept"),
     (["sweep", "--values", "1", "--scheduler", "tcp://127.0.0.1:1", "--workers", "2"], "--workers"),
@@ -507,10 +506,13 @@ def test_a_closed_pipe_is_no_traceback():
     assert p.returncode == 128 + signal.SIGPIPE and "Traceback" not in err and "BrokenPipe" not in err, err
 
 
-def test_duplicates_are_not_reported_as_cache_hits(tmp_path, capsys):
-    assert main(["sweep", "--models", "f4", "--values", "1,1,2", "--cache", str(tmp_path / "c"), "--out",
-                 str(tmp_path / "s.csv"), "--workers", "1", "--no-progress"]) == 0
-    assert "3 points (2 computed, 0 from the cache, 1 repeated)" in capsys.readouterr().out
+def test_duplicates_are_not_reported_as_cache_hits(tmp_path):
+    """The CLI refuses a repeated value (tests/test_cost.py); the API still takes one, counted apart."""
+    from boomdeploy.compare import sweep
+
+    res = sweep([ReducedEngine("f4")], [Case(1.0), Case(1.0), Case(2.0)], cache_dir=tmp_path / "c", workers=1,
+                progress=False)
+    assert (len(res.rows), res.computed, res.cached, res.repeated) == (3, 2, 0, 1)
 
 
 # ---------------------------------------------------------------------------- 7. the page

@@ -1,0 +1,122 @@
+"""The cost guard (boomdeploy/cost.py): one estimate per point, one budget per point and per command,
+and the limits of what each engine and double precision can represent, refused by name."""
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import pytest
+
+from boomdeploy import Case
+from boomdeploy.case import REPRESENTABLE, TAU_MAX_MIN, ParameterError
+from boomdeploy.compare.engines import ExudynEngine, ReducedEngine, check_points, get_engine
+from boomdeploy.compare.mujoco_engine import MAX_HINGES, MujocoEngine
+from boomdeploy.cost import COMMAND_BUDGET, POINT_BUDGET
+from boomdeploy.reduced import levels
+from boomdeploy.reduced.cost import estimate, fastest_frequency
+
+
+@pytest.mark.parametrize("level,k", [("f4", 1e-5), ("f4", 3e-3), ("linear", 1e-4), ("f2", 0.05),
+                                     ("ritz", 0.1), ("ritz", 2.0)])
+def test_the_step_estimate_follows_the_solver(level, k):
+    """Estimated to a lock-up at the rigid time, the steps are within a factor 2 of the solver's."""
+    case = Case(k)
+    run = ReducedEngine(level)(case)
+    assert run.locked
+    steps, _ = estimate(case, level, tau_max=100.0, lock_factor=run.tau_D / math.pi * 2)
+    assert 0.5 < steps / run.info["n_steps"] < 2.0, (steps, run.info["n_steps"])
+
+
+def test_the_fastest_frequency_is_eq_13s_flexural_one_on_a_fixed_hub():
+    """Fixed hub: the top frequency of eq 9 is omega_2 (eq 13); omega* sqrt(3/k) as k -> 0."""
+    from boomdeploy.reduced.closed_form import coupled_frequencies
+
+    for k in (1e-4, 0.1, 1.0, 30.0):
+        assert fastest_frequency(Case(k)) == pytest.approx(coupled_frequencies(Case(k))[1], rel=1e-9)
+
+
+@pytest.mark.parametrize("level", [lv.name for lv in levels.REGISTRY])
+def test_a_level_refuses_only_what_it_cannot_integrate(level):
+    tiny = Case(1e-13)
+    engine = ReducedEngine(level)
+    if levels.level(level).flexible:
+        with pytest.raises(ParameterError, match=r"^k = 1e-13 is below what .* max_steps"):
+            engine.check(tiny)
+        engine.check(Case(1e-7))            # ~5e5 steps: it runs
+    else:                                   # no flexural mode: any representable k runs
+        for k in (REPRESENTABLE[0], 1e-13, REPRESENTABLE[1]):
+            engine.check(Case(k))
+
+
+def test_a_point_and_a_command_over_their_budgets_are_refused_and_allow_expensive_lifts_both():
+    slow = ReducedEngine("ritz", modes=32)
+    assert slow.cost(Case(1e-3)).seconds > POINT_BUDGET
+    with pytest.raises(ParameterError, match="a point may take"):
+        check_points([(slow, Case(1e-3))])
+    assert check_points([(slow, Case(1e-3))], allow_expensive=True) > POINT_BUDGET
+    cheap = ReducedEngine("f4")
+    many = [(cheap, Case(1 + i * 1e-6)) for i in range(int(COMMAND_BUDGET / cheap.cost(Case(1)).seconds * 1.2))]
+    with pytest.raises(ParameterError, match=r"points estimated at .* a command may take"):
+        check_points(many)
+    with pytest.raises(ParameterError, match="allow_expensive must be True or False"):
+        check_points(many[:1], allow_expensive="no")
+
+
+def test_every_engine_estimates_and_the_full_model_keeps_its_element_step_guard():
+    case = Case(0.3, zeta=0.02)
+    for engine in (ReducedEngine("f4"), ReducedEngine("ritz"), ExudynEngine(), MujocoEngine()):
+        c = engine.cost(case)
+        assert 0 < c.seconds < POINT_BUDGET and c.what
+    # the full model: 5e7 element-steps (models/run.py COST_LIMIT) is the point budget
+    assert ExudynEngine(n_el=64, dtau=1e-5).cost(case).seconds > POINT_BUDGET
+    with pytest.raises(ParameterError, match="element-steps"):
+        ExudynEngine(n_el=64, dtau=1e-5).check(case)
+
+
+@pytest.mark.parametrize("kw,name", [
+    (dict(k=4e-324), "k"), (dict(k=1e-160), "k"), (dict(k=1e160), "k"), (dict(k=1, m_T=1e-200), "m_T"),
+    (dict(k=1, m_T=1e200), "m_T"), (dict(k=1, m_R=1e-170), "m_R"), (dict(k=1, m_R=1e170), "m_R"),
+    (dict(k=1, zeta=1e-310), "zeta"),
+])
+def test_parameters_beyond_double_precision_are_refused_by_name(kw, name):
+    with pytest.raises(ParameterError, match=rf"^{name} must be .*within"):
+        Case(**kw)
+    Case(**{**kw, name: 1.0 if name != "zeta" else 0.0})      # the same case in range is fine
+
+
+def test_the_full_model_refuses_k_beyond_its_finest_mesh_and_the_engines_a_tau_max_below_rest():
+    with pytest.raises(ParameterError, match="above what the full model resolves"):
+        ExudynEngine().check(Case(300.0))
+    ExudynEngine().check(Case(100.0))
+    for engine in (get_engine("f4"), get_engine("ritz"), get_engine("mujoco")):
+        with pytest.raises(ParameterError, match="tau_max must be >= 1e-06"):
+            type(engine)(**{**{f: getattr(engine, f) for f in engine.__dataclass_fields__}, "tau_max": TAU_MAX_MIN / 3})
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "boomdeploy", *args], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("args,says", [
+    (["run", "--model", "linear", "--k", "3e-11"], "argument --k: k = 3e-11 is below what the linear level"),
+    (["run", "--model", "f3", "--k", "5e-324"], "argument --k: k must be within"),
+    (["run", "--model", "f1", "--k", "1", "--m-R", "1e-200"], "argument --m-R: m_R must be within"),
+    (["run", "--model", "f4", "--k", "1", "--tau-max", "1e-9"], "argument --tau-max: tau_max must be >= 1e-06"),
+    (["run", "--model", f"mujoco:n={MAX_HINGES + 1}", "--k", "1"], f"at most {MAX_HINGES}"),
+    (["run", "--model", "ritz:modes=4:modes=8", "--k", "1"], "'modes' given more than once"),
+    (["run", "--model", "exudyn", "--k", "5e4"], "above what the full model resolves"),
+    (["run", "--model", "mujoco", "--k", "1e-7"], "a point may take"),
+    (["sweep", "--values", "2,,3", "--out", "x.csv"], "--values: an empty item"),
+    (["sweep", "--values", "0.5,0.50", "--out", "x.csv"], "--values: 0.5 given more than once"),
+    (["sweep", "--models", "f4,rigid,f4", "--values", "1", "--out", "x.csv"], "--models: 'f4' given more than once"),
+    (["compare", "--k", "1", "--models", "linear,,f4"], "--models: an empty item"),
+    (["certify", "f4", "--cases", "x,y,x"], "--cases: 'x' given more than once"),
+    (["sweep", "--models", "rigid", "--linspace", "0.5", "2", "2000000", "--out", "x.csv"], "a command may take"),
+])
+def test_the_cli_refuses_by_name_before_anything_runs(args, says, tmp_path):
+    p = subprocess.run([sys.executable, "-m", "boomdeploy", *args], capture_output=True, text=True, timeout=120,
+                       cwd=tmp_path)
+    assert p.returncode == 2, p.stderr
+    assert says in p.stderr and len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr, p.stderr
+    assert not any(f.is_file() for f in tmp_path.rglob("*"))     # refused before the first point
