@@ -11,12 +11,19 @@
 
 A sweep given a Progress adds its points to the current stage (compare.sweep), so ``reproduce``,
 which runs many sweeps, shows one labelled line per stage instead of one bar per sweep.  The line
-says which stage runs, how many of its points are done of all, the time spent and the time left
-(from the rate of the points computed so far in the stage after its first, whose wait holds the
-start-up; cached points cost nothing).
+says which stage runs, how many of its points are done of all, the time spent and the time left.
+
+The time left comes from the stage's own measured rate only: the time its latest quarter of
+computed points took (counted from its first computed point, whose wait holds the start-up;
+cached points cost nothing), up to now.  Counting up to now, not up to the last point, makes the
+estimate grow while a slow run takes longer than the rate says, instead of sticking until it ends.
+Until the stage has measured a rate (one point after its first) the line says "estimating".
 
 On a terminal the line is redrawn in place; elsewhere (a log file, CI, a notebook) plain lines
-are written: one when a stage ends and at most one every ``interval`` seconds while it runs.
+are written: one when a stage ends and at most one every ``interval`` seconds while it runs.  A
+ticker thread redraws the line every ``redraw`` (terminal) or ``interval`` seconds while a stage
+runs, so that time and estimate move during a long run (a period of 0, every event shown, needs
+none).  ``clock`` (default ``time.monotonic``) is what the times are read from.
 ``enabled=False`` writes nothing (the CLI's ``-q``).
 """
 from __future__ import annotations
@@ -24,9 +31,12 @@ from __future__ import annotations
 import contextlib
 import shutil
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
-from typing import Iterator, TextIO
+from typing import Callable, Iterator, TextIO
+
+WINDOW = 4          # the rate is that of the latest 1/WINDOW of a stage's measured points
 
 
 def _duration(seconds: float) -> str:
@@ -43,6 +53,7 @@ class Progress:
     stream: TextIO | None = None
     interval: float = 10.0          # s between plain lines (not a terminal)
     redraw: float = 0.2             # s between redraws on a terminal
+    clock: Callable[[], float] | None = None     # None: time.monotonic
     _name: str | None = field(default=None, init=False)
     _index: int = field(default=0, init=False)
     _total: int = field(default=0, init=False)
@@ -52,8 +63,14 @@ class Progress:
     _done: int = field(default=0, init=False)
     _computed: int = field(default=0, init=False)
     _t0: float = field(default=0.0, init=False)
-    _t_first: float = field(default=0.0, init=False)   # when the stage's first computed point came
+    _events: list = field(default_factory=list, init=False)   # (time, points computed) of each update
     _shown: float = field(default=0.0, init=False)
+    _lock: threading.RLock = field(default_factory=threading.RLock, init=False, repr=False)
+    _stop: threading.Event | None = field(default=None, init=False, repr=False)
+    _ticker: threading.Thread | None = field(default=None, init=False, repr=False)
+
+    def _now(self) -> float:
+        return (self.clock or time.monotonic)()
 
     @property
     def _out(self) -> TextIO:
@@ -70,8 +87,10 @@ class Progress:
         self.finish()
         self._name, self._index, self._open, self._detail = name, self._index + 1, open_ended, ""
         self._total = self._done = self._computed = self._reserved = 0
-        self._t0 = self._shown = time.monotonic()
+        self._events = []
+        self._t0 = self._shown = self._now()
         self._show(final=False, force=True)
+        self._start_ticker()
 
     def reserve(self, total: int) -> None:
         """The current stage's sweeps will bring ``total`` points: count them in its total now,
@@ -95,22 +114,63 @@ class Progress:
 
     def update(self, n: int = 1) -> None:
         """``n`` more points of the current stage computed."""
-        if self._computed == 0:
-            self._t_first = time.monotonic()
-        self._done += n
-        self._computed += n
+        with self._lock:
+            self._done += n
+            self._computed += n
+            self._events.append((self._now(), self._computed))
         self._show(final=False, force=False)
+
+    def tick(self) -> None:
+        """Redraw the line if its period has passed (what the ticker thread calls)."""
+        self._show(final=False, force=False)
+
+    def seconds_left(self) -> float | None:
+        """The current stage's estimated time left for its known points, from its own measured
+        rate (see the module's docstring); None while it has measured none (one point after its
+        first)."""
+        ev, left = self._events, self._total - self._done
+        if len(ev) < 2:
+            return None
+        t_end, n_end = ev[-1]
+        want = max(1, (n_end - ev[0][1]) // WINDOW)
+        j = len(ev) - 2
+        while j > 0 and n_end - ev[j][1] < want:
+            j -= 1
+        t_start, n_start = ev[j]
+        return (self._now() - t_start) / (n_end - n_start) * left
 
     def finish(self, stopped: bool = False) -> None:
         """End the current stage with its summary line (``stopped``: by an error or Ctrl-C)."""
+        self._stop_ticker()
         if self._name is not None:
             self._show(final=True, force=True, stopped=stopped)
             self._name = None
 
+    def _period(self) -> float:
+        return self.redraw if self._tty else self.interval
+
+    def _start_ticker(self) -> None:
+        if not self.enabled or self._period() <= 0:
+            return
+        self._stop = stop = threading.Event()
+
+        def run():
+            while not stop.wait(self._period()):
+                self.tick()
+
+        self._ticker = threading.Thread(target=run, name="progress-ticker", daemon=True)
+        self._ticker.start()
+
+    def _stop_ticker(self) -> None:
+        if self._ticker is not None:
+            self._stop.set()
+            self._ticker.join()
+            self._ticker = None
+
     def line(self, final: bool, stopped: bool = False) -> str:
         """The text shown for the current stage."""
         head = f"[{self._index}/{self.stages}]" if self.stages else f"[{self._index}]"
-        elapsed = time.monotonic() - self._t0
+        elapsed = self._now() - self._t0
         text = f"{head} {self._name}" + (f" ({self._detail})" if self._detail and not final else "")
         if stopped:
             runs = f"{self._done}/{self._total} runs, " if self._total else ""
@@ -121,29 +181,27 @@ class Progress:
             return f"{text}: {runs if self._total else ''}done in {_duration(elapsed)}"
         if not self._total:
             return text
-        left = self._total - self._done
-        # the rate after the first point: the wait for it holds the start-up (imports, compiled
-        # code, the pool), which a new user saw turn a 38 s run into "~16 min 47 s left"
-        since = time.monotonic() - self._t_first
-        eta = f", ~{_duration(since / (self._computed - 1) * left)} left" + (" of these" if self._open else "") \
-            if self._computed > 1 and left else ""
+        seconds = self.seconds_left()
+        eta = "" if self._total == self._done else ", estimating" if seconds is None else \
+            f", ~{_duration(seconds)} left" + (" of these" if self._open else "")
         return f"{text}: {self._done}/{self._total}{'+' if self._open else ''} runs, {_duration(elapsed)}{eta}"
 
     def _show(self, final: bool, force: bool, stopped: bool = False) -> None:
-        if not self.enabled or self._name is None:
-            return
-        now = time.monotonic()
-        tty = self._tty
-        if not force and now - self._shown < (self.redraw if tty else self.interval):
-            return
-        self._shown = now
-        text = self.line(final, stopped)
-        if tty:     # one line, cut to the terminal's width: a wrapped line cannot be redrawn with \r
-            text = text[:shutil.get_terminal_size().columns - 1]
-            self._out.write(f"\r{text}\x1b[K" + ("\n" if final else ""))
-        elif final or self._total:
-            self._out.write(text + "\n")
-        self._out.flush()
+        with self._lock:        # the ticker thread draws too
+            if not self.enabled or self._name is None:
+                return
+            now = self._now()
+            tty = self._tty
+            if not force and now - self._shown < self._period():
+                return
+            self._shown = now
+            text = self.line(final, stopped)
+            if tty:     # one line, cut to the terminal's width: a wrapped line cannot be redrawn with \r
+                text = text[:shutil.get_terminal_size().columns - 1]
+                self._out.write(f"\r{text}\x1b[K" + ("\n" if final else ""))
+            elif final or self._total:
+                self._out.write(text + "\n")
+            self._out.flush()
 
     def __enter__(self) -> Progress:
         return self

@@ -30,8 +30,8 @@ def test_plain_lines_off_a_terminal():
     p.finish()
     lines = out.getvalue().splitlines()
     assert "\r" not in out.getvalue() and "\x1b" not in out.getvalue()
-    assert lines[0] == "[1/2] first: 1/4 runs, 0 s"                  # nothing computed yet: no estimate
-    assert lines[1] == "[1/2] first: 2/4 runs, 0 s"      # the first point's wait is the start-up: none yet
+    assert lines[0] == "[1/2] first: 1/4 runs, 0 s, estimating"          # nothing computed yet: no estimate
+    assert lines[1] == "[1/2] first: 2/4 runs, 0 s, estimating"  # the first point's wait is the start-up
     assert re.fullmatch(r"\[1/2\] first: 3/4 runs, \d+ s, ~\d+ s left", lines[2])
     assert lines[-2] == "[1/2] first: 4 runs (1 cached), done in 0 s"
     assert lines[-1] == "[2/2] second: done in 0 s"
@@ -85,7 +85,7 @@ def test_one_line_redrawn_on_a_terminal(monkeypatch):
         p.update()
     text = out.getvalue()
     assert text.count("\n") == 1 and text.endswith("\r[1/1] fig: 3 runs, done in 0 s\x1b[K\n")
-    assert "\r[1/1] fig: 1/3 runs, 0 s\x1b[K" in text                # the start-up: no estimate yet
+    assert "\r[1/1] fig: 1/3 runs, 0 s, estimating\x1b[K" in text    # the start-up: no estimate yet
     assert "\r[1/1] fig: 2/3 runs, 0 s, ~0 s left\x1b[K" in text
 
 
