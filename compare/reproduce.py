@@ -572,7 +572,7 @@ def reproduce(out: str | Path, plan: Plan = FULL, *, workers: int | None = None,
         maps = do_threshold_map(run)
         stage("claims report and errata consequences")
         rows = claims(run, d56, d7, d8, d9, maps, fragile_points(red, exu, run.plan.exudyn[-1]))
-        run.table(rows, "claims", "The memo's claims checked", {})
+        run.table([c.row() for c in rows], "claims", "The memo's claims checked", {})
         run.table(errata_consequences(), "errata_consequences", "Errata: numerical consequences (docs/errata.md)",
                   {})
         stage("one mode against the full model")
@@ -598,9 +598,13 @@ def _index(run: Run, claim_rows, elapsed) -> str:
              f"Made by boomdeploy {stamp()['boomdeploy']} (exudyn {stamp()['exudyn']}, numpy {stamp()['numpy']}, "
              f"scipy {stamp()['scipy']}) in {elapsed:.0f} s; plan: "
              f"{'quick' if run.plan == QUICK else 'full' if run.plan == FULL else 'custom'}.", "",
-             "## Claims", "", "| claim | verdict |", "|---|---|"]
-    lines += [f"| {r['claim']} | {r['verdict']}" + (f" (warning: {r['warnings']})" if r["warnings"] else "") + " |"
-              for r in claim_rows]
+             "## Claims", "",
+             "Each claim that does not agree gives its cause: the memo is wrong (with its erratum of "
+             "docs/errata.md, or the numbers), or the model cannot reach the claim (and why).", "",
+             "| claim | verdict | cause |", "|---|---|---|"]
+    cell = lambda text: str(text).replace("|", "\\|")     # noqa: E731  (|w/L| inside a table cell)
+    lines += [f"| {c.id}: {cell(c.claim)} | {c.verdict.value}" + (f" (warning: {cell(c.warnings)})" if c.warnings else "")
+              + f" | {cell(c.cause or '')} |" for c in claim_rows]
     lines += ["", "Details: [claims.md](claims.md), [claims.csv](claims.csv).", "", "## Figures and tables", ""]
     for kind, name, caption in run.files:
         if kind == "figure":

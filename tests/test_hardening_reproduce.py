@@ -138,3 +138,69 @@ def test_the_ticker_redraws_a_terminal_line_while_no_point_comes():
     after = out.getvalue()
     time.sleep(0.1)
     assert out.getvalue() == after and after.endswith("\n")
+
+
+# ---------------------------------------------------------------------------------- claims' causes
+
+import csv  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from boomdeploy.compare.claims import Cause, Claim, Fault, Verdict, _row  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def table_rows(path):
+    return list(csv.DictReader(line for line in path.open() if not line.startswith("#")))
+
+
+@pytest.mark.parametrize("verdict", list(Verdict))
+@pytest.mark.parametrize("fault", list(Fault))
+def test_a_claim_has_a_cause_exactly_when_it_does_not_agree(verdict, fault):
+    cause = Cause(fault, "value 1.33 against 1.2")
+    if verdict is Verdict.AGREES:
+        Claim("C0", "x", "1.2", "1.2", verdict, "rule")
+        with pytest.raises(ValueError, match="C0: verdict agrees with a cause"):
+            Claim("C0", "x", "1.2", "1.2", verdict, "rule", cause=cause)
+    else:
+        with pytest.raises(ValueError, match=f"C0: verdict {verdict.value} without a cause"):
+            Claim("C0", "x", "1.2", "1.33", verdict, "rule")
+        c = Claim("C0", "x", "1.2", "1.33", verdict, "rule", cause=cause)
+        assert c.row()["fault"] == fault.value and c.row()["cause"] == "value 1.33 against 1.2"
+
+
+def test_a_claims_cause_is_asked_only_when_it_does_not_agree():
+    asked = []
+
+    def why():
+        asked.append(1)
+        return Cause(Fault.MEMO, "f2 levels off at 3.82", "E3")
+
+    assert _row("C0", "x", "m", {"a": 1.0}, Verdict.AGREES, "r", cause=why).cause is None and not asked
+    c = _row("C0", "x", "m", {"a": 1.0}, Verdict.DISAGREES, "r", cause=why)
+    assert asked and str(c.cause) == "the memo is wrong (errata E3): f2 levels off at 3.82"
+
+
+def test_every_erratum_a_cause_cites_is_in_errata_md():
+    cited = set(re.findall(r'"(E\d+)"\)', (ROOT / "compare" / "claims.py").read_text()))
+    listed = set(re.findall(r"^### (E\d+)\.", (ROOT / "docs" / "errata.md").read_text(), re.M))
+    assert cited and cited <= listed
+
+
+def test_every_non_agreeing_claim_of_reproduce_says_whose_fault_in_the_index(reproduce_quick):
+    claims = table_rows(reproduce_quick / "claims.csv")
+    index = (reproduce_quick / "index.md").read_text()
+    faults = {f.value for f in Fault}
+    assert any(c["verdict"] != "agrees" for c in claims)           # the quick run has some to explain
+    for c in claims:
+        line = next(x for x in index.splitlines() if x.startswith(f"| {c['id']}: "))
+        cells = [x.strip() for x in re.split(r"(?<!\\)\|", line)[1:-1]]
+        assert len(cells) == 3, line                               # |w/L| in a cell is escaped
+        if c["verdict"] == "agrees":
+            assert c["fault"] == c["cause"] == "" and cells[2] == ""
+        else:
+            assert c["fault"] in faults and re.search(r"\d", c["cause"]), c
+            assert cells[1].startswith(c["verdict"]) and cells[2].startswith(c["fault"])
+            assert re.search(r"\d", cells[2])
+            if c["erratum"]:
+                assert f"(errata {c['erratum']})" in cells[2]
