@@ -90,8 +90,8 @@ def _fmt(x) -> str:
 def _row(cid, claim, memo, ours: dict, verdict: Verdict, rule, warnings: str = "", *,
          cause: Callable[[], Cause]) -> Claim:
     """A Claim; ``cause`` (every claim gives one) says why it would not agree, asked only if it does not."""
-    return Claim(cid, claim, memo, "; ".join(f"{k}: {_fmt(v) if not isinstance(v, str) else v}" for k, v in ours.items()),
-                 verdict, rule, warnings, None if verdict is Verdict.AGREES else cause())
+    text = "; ".join(f"{k}: {_fmt(v) if not isinstance(v, str) else v}" for k, v in ours.items())
+    return Claim(cid, claim, memo, text, verdict, rule, warnings, None if verdict is Verdict.AGREES else cause())
 
 
 def _worst(ks, values):
@@ -154,7 +154,7 @@ def claims(run, d56, d7, d8, d9, maps, fragile: dict | None = None) -> list[Clai
     def c1():
         out = {n: v for n, v in onset.items() if not 0.5 <= v <= 2}
         if not all(math.isfinite(v) for v in out.values()):
-            return Cause(Fault.MODEL, "no point of the scan k = " f"{scan[0]:g}..{scan[-1]:g} is past the threshold for "
+            return Cause(Fault.MODEL, f"no point of the scan k = {scan[0]:g}..{scan[-1]:g} is past the threshold for "
                          + ", ".join(n for n, v in out.items() if not math.isfinite(v)))
         text = ", ".join(f"{n} k* = {_fmt(v)}" for n, v in out.items())
         if all(0.5 / resolution <= v <= 2 * resolution for v in out.values()):
@@ -214,7 +214,8 @@ def claims(run, d56, d7, d8, d9, maps, fragile: dict | None = None) -> list[Clai
 
     def c7():
         if not f1_fail:
-            return Cause(Fault.MEMO, f"f1 (terms as derived) neither blows up nor drops on the grid up to k = {ks[-1]:g}")
+            return Cause(Fault.MEMO, f"f1 (terms as derived) neither blows up nor drops on the grid up to "
+                         f"k = {ks[-1]:g}")
         last_ok = max(grows) if grows else math.nan
         if grows and last_ok > 0.04:
             return Cause(Fault.MEMO, f"f1 (terms as derived) is still bounded at k = {last_ok:.3g} (|w/L| = "
@@ -473,7 +474,8 @@ def one_mode_vs_full(run):
         row["phase_drift_at_lock_rad"] = (row["ripple_omega_f4"] - row["ripple_omega_exudyn"]) * row["tau_D_f4"]
         rows.append(row)
     run.save(partial(figures.histories, r"One-mode ($f_4$) against full (Exudyn): flexural ripple of $\theta$", curves,
-                               ylabel=r"$\theta - \theta_{rigid}$ [rad]", hline=0.0), "one_mode_vs_full",
+                               ylabel=r"$\theta - \theta_{rigid}$ [rad]",
+                               hline=(0.0, "rigid boom (no ripple)")), "one_mode_vs_full",
              "Beyond the memo: the ripple theta - theta_rigid of the one-mode f4 model and of Exudyn "
              f"(n_el = {n}, dtau = {dt:g}); their frequencies differ, so the phase at lock-up differs")
     run.table(rows, "one_mode_vs_full", "One-mode model against the full model: ripple frequency and phase at lock-up",

@@ -184,14 +184,12 @@ def _deployment(point: Point):
 
 
 def _render(out: Path, name: str, draw, digest: str) -> None:
-    """Draw one figure into ``out`` (PNG and PDF), then record the digest of its drawing."""
-    import matplotlib.pyplot as plt
-
+    """Draw one figure into ``out`` (PNG and PDF), then record the digest of its drawing.  The
+    figure is a plain matplotlib Figure (compare.figures): no pyplot, no backend, nothing to close."""
     fig = draw()
     for ext in ("png", "pdf"):
         fig.savefig(out / f"{name}.{ext}", dpi=150, bbox_inches="tight",
                     metadata={"Creator": f"boomdeploy {stamp()['boomdeploy']}"})
-    plt.close(fig)
     atomic_write(out / "cache" / "figures" / f"{name}.sha256", digest)
 
 
@@ -603,8 +601,9 @@ def _index(run: Run, claim_rows, elapsed) -> str:
              "docs/errata.md, or the numbers), or the model cannot reach the claim (and why).", "",
              "| claim | verdict | cause |", "|---|---|---|"]
     cell = lambda text: str(text).replace("|", "\\|")     # noqa: E731  (|w/L| inside a table cell)
-    lines += [f"| {c.id}: {cell(c.claim)} | {c.verdict.value}" + (f" (warning: {cell(c.warnings)})" if c.warnings else "")
-              + f" | {cell(c.cause or '')} |" for c in claim_rows]
+    lines += [f"| {c.id}: {cell(c.claim)} | {c.verdict.value}"
+              + (f" (warning: {cell(c.warnings)})" if c.warnings else "") + f" | {cell(c.cause or '')} |"
+              for c in claim_rows]
     lines += ["", "Details: [claims.md](claims.md), [claims.csv](claims.csv).", "", "## Figures and tables", ""]
     for kind, name, caption in run.files:
         if kind == "figure":

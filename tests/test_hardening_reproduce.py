@@ -204,3 +204,170 @@ def test_every_non_agreeing_claim_of_reproduce_says_whose_fault_in_the_index(rep
             assert re.search(r"\d", cells[2])
             if c["erratum"]:
                 assert f"(errata {c['erratum']})" in cells[2]
+
+
+# ----------------------------------------------------------------------------- figures: limits, legends
+
+import os  # noqa: E402
+import shutil  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
+
+from boomdeploy.compare import figures  # noqa: E402
+
+
+def _points_along(path, step=1.0):
+    """Display points every ``step`` pixels along a path's segments (independent of matplotlib's
+    path-box tests)."""
+    v = path.vertices
+    out = [v[np.isfinite(v).all(axis=1)]]
+    for a, b in zip(v[:-1], v[1:]):
+        if np.isfinite(a).all() and np.isfinite(b).all():
+            n = int(np.hypot(*(b - a)) / step) + 2
+            out.append(a + np.linspace(0, 1, n)[:, None] * (b - a))
+    return np.concatenate(out)
+
+
+def legend_overlaps(ax):
+    """Whether the legend's box (shrunk by 1 px) holds a point of a line or band of ``ax``."""
+    legend = ax.get_legend()
+    box = legend.get_window_extent(ax.figure.canvas.get_renderer()).expanded(1, 1).padded(-1)
+    for line in ax.lines:
+        pts = line.get_transform().transform_path(line.get_path())
+        if box.count_contains(_points_along(pts) if line.get_linestyle() not in ("None", "none") else pts.vertices):
+            return True
+    for coll in ax.collections:
+        for path in coll.get_paths():
+            p = coll.get_transform().transform_path(path)
+            corners = [(box.x0, box.y0), (box.x1, box.y0), (box.x0, box.y1), (box.x1, box.y1)]
+            if box.count_contains(_points_along(p)) or (not isinstance(coll, LineCollection)
+                                                        and any(p.contains_point(c) for c in corners)):
+                return True
+    return False
+
+
+def data_figure(logy=False):
+    fig, ax = figures._fig("synthetic")
+    x = np.array([1.0, 2.0, 3.0, 4.0, 5.0])
+    y = np.array([0.2, 0.4, 0.6, 0.8, 1.0])
+    ax.plot(x, y, label="data")
+    if logy:
+        ax.set_yscale("log")
+    return fig, ax, x, y
+
+
+@pytest.mark.parametrize("logy", [False, True])
+@pytest.mark.parametrize("err", [5.0, 0.15, 0.01, 0.0, np.nan])
+def test_an_error_bar_beyond_the_data_is_cut_at_the_axis_and_marked(logy, err):
+    """The y limits are the data's (with the points), whatever the error bars; a bar beyond them
+    ends at the axis, with a triangle there pointing out, in the legend."""
+    fig, ax, x, y = data_figure(logy)
+    _, ref, *_ = data_figure(logy)
+    ref.plot([2.5], [0.25], ls="none")
+    ref.autoscale_view()
+    lo, hi = ref.get_ylim()                         # the data's limits, no error bar drawn
+    cut_low, cut_high = bool(0.25 - err < lo), bool(0.25 + err > hi)
+    assert (cut_low and cut_high) == (err == 5.0)
+    cut = figures.errorbars_within(ax, [2.5], [0.25], [err], label="ref", fmt="o", color="k")
+    assert ax.get_ylim() == pytest.approx((lo, hi))
+    for coll in ax.collections:
+        for seg in coll.get_segments():
+            assert lo - 1e-12 <= seg[:, 1].min() and seg[:, 1].max() <= hi + 1e-12
+    marks = [line for line in ax.lines if line.get_marker() in ("v", "^")]
+    assert sorted(m.get_marker() for m in marks) == ["^"] * cut_high + ["v"] * cut_low
+    assert cut == cut_low + cut_high
+    for m in marks:
+        assert m.get_ydata()[0] == (lo if m.get_marker() == "v" else hi) and not m.get_clip_on()
+    labels = [t.get_text() for t in figures.place_legend(ax).get_texts()]
+    assert (figures.CLIPPED in labels) == bool(cut) and labels.count(figures.CLIPPED) <= 1
+
+
+def test_the_legend_goes_where_no_data_is_or_outside():
+    fig, ax, x, y = data_figure()
+    legend = figures.place_legend(ax)
+    assert not legend_overlaps(ax) and legend.get_bbox_to_anchor().x0 <= ax.bbox.x1
+    fig, ax = figures._fig()
+    for level in np.linspace(0, 1, 40):          # lines everywhere: no free place inside
+        ax.plot([0, 1], [level, level], label=f"{level:.2f}" if level < 0.1 else figures.NOLEGEND)
+    ax.axhline(0.5, label="crossing")
+    legend = figures.place_legend(ax)
+    box = legend.get_window_extent(fig.canvas.get_renderer())
+    assert box.x0 >= ax.bbox.x1 and not legend_overlaps(ax)
+
+
+@pytest.fixture(scope="module")
+def drawings(reproduce_quick, tmp_path_factory, monkeypatch_module):
+    """Every figure reproduce --quick makes, drawn again (from a copy of the session's run: its cache,
+    without its manifest, so that the drawings are queued again)."""
+    from boomdeploy.compare import reproduce as R
+
+    out = tmp_path_factory.mktemp("redraw") / "out"
+    shutil.copytree(reproduce_quick, out)
+    (out / "cache" / "manifest.json").unlink()
+    got = {}
+    monkeypatch_module.setattr(R.Run, "render", lambda run: got.update({n: d for n, d in run.figures}))
+    R.reproduce(out, R.QUICK, workers=1, progress=False)
+    return got
+
+
+@pytest.fixture(scope="module")
+def monkeypatch_module():
+    with pytest.MonkeyPatch.context() as mp:
+        yield mp
+
+
+def test_every_figure_of_reproduce_labels_its_lines_keeps_its_legend_off_data(drawings):
+    from tests.test_reproduce import FIGURES
+
+    assert set(drawings) == set(FIGURES)
+    for name, draw in drawings.items():
+        fig = draw()
+        fig.canvas.draw()
+        for ax in fig.axes:
+            in_containers = {id(a) for c in ax.containers for a in c.get_children()}
+            legend = ax.get_legend()
+            shown = {t.get_text() for t in legend.get_texts()} if legend else set()
+            bands = [c for c in ax.collections if isinstance(c, PolyCollection)]   # not a colour bar's mesh
+            for artist in [*ax.lines, *bands]:
+                label = artist.get_label()
+                if id(artist) in in_containers:
+                    continue                        # an error bar's parts: the container is labelled
+                assert label == figures.NOLEGEND or (not label.startswith("_") and label in shown), (name, label)
+            for c in ax.containers:
+                assert c.get_label() in shown, name
+            if legend is not None:
+                assert not legend_overlaps(ax), name
+        if name in ("fig5a_tau_D", "fig6a_w_lock"):     # the reference table's error bars
+            ax = fig.axes[0]
+            lo, hi = ax.get_ylim()
+            data = np.concatenate([line.get_ydata() for line in ax.lines if line.get_label() != figures.CLIPPED
+                                   and line.get_marker() in ("None", "none", "")])
+            assert lo <= np.nanmin(data) and np.nanmax(data) <= hi
+            for seg in (s for c in ax.collections if isinstance(c, LineCollection) for s in c.get_segments()):
+                assert lo - 1e-9 <= seg[:, 1].min() and seg[:, 1].max() <= hi + 1e-9, name
+
+
+def test_the_package_sets_no_matplotlib_backend_and_draws_headless(tmp_path):
+    """Importing every module that plots, and drawing a figure to PNG with no display, calls
+    matplotlib.use nowhere; compare.figures draws without pyplot."""
+    code = """
+import sys, matplotlib
+def refuse(*a, **k):
+    raise AssertionError("matplotlib.use called")
+matplotlib.use = refuse
+import boomdeploy.compare.figures as F, boomdeploy.compare.reproduce, boomdeploy.compare.claims
+import numpy as np
+fig = F.fig4(np.linspace(0, 2, 50), {"k = 1": np.linspace(0, 2, 50)}, {"k = 1": 1.5})
+fig.savefig(sys.argv[1])
+assert "matplotlib.pyplot" not in sys.modules
+import boomdeploy.models.plotting, boomdeploy.compare.certify_plots
+print("ok")
+"""
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "MPLBACKEND", "WAYLAND_DISPLAY")}
+    r = subprocess.run([sys.executable, "-c", code, str(tmp_path / "f.png")], capture_output=True, text=True,
+                       env=env, timeout=120)
+    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
+    assert (tmp_path / "f.png").read_bytes()[:4] == b"\x89PNG"
