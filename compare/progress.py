@@ -137,6 +137,8 @@ class Progress:
         while j > 0 and n_end - ev[j][1] < want:
             j -= 1
         t_start, n_start = ev[j]
+        if n_end == n_start:        # only empty updates since the first point
+            return None
         return (self._now() - t_start) / (n_end - n_start) * left
 
     def finish(self, stopped: bool = False) -> None:

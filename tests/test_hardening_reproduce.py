@@ -371,3 +371,12 @@ print("ok")
                        env=env, timeout=120)
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
     assert (tmp_path / "f.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_empty_updates_are_no_rate():
+    clock = Clock()
+    p = staged(clock, total=10)
+    p.update()
+    clock.t = 50.0
+    p.update(0)
+    assert p.seconds_left() is None and p.line(False).endswith("estimating")
