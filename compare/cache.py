@@ -4,7 +4,9 @@ An entry is ``{"format": 1, "sha256": ..., "row": {...}}``, the digest taken ove
 canonical JSON, written atomically (compare.files.atomic_write).  On read, an entry that does not
 parse, whose digest does not match, or whose row breaks the row schema (``check_row``) is reported
 as a CacheWarning naming its path, moved aside to ``<key>.bad`` and treated as absent, so the
-sweep computes that point again and goes on.
+sweep computes that point again and goes on.  So is anything at an entry's name that is not a
+regular file of at most MAX_ENTRY bytes (a FIFO, a device, a socket, a symlink, a folder, a huge
+file): it is never opened for reading, or opened without blocking and dropped unread.
 """
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ import hashlib
 import json
 import math
 import os
+import stat
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +24,13 @@ from ..result import Failure, Status
 from .files import atomic_write, check_folder
 
 FORMAT = 1
+
+MAX_ENTRY = 4 * 2**20
+"""Bytes an entry may have: a row is 1-2 KB (f4 1.0 KB, ritz 1.5 KB, exudyn 1.9 KB, measured),
+so 4 MiB allows 2000 times that for an engine's extra fields while a huge file is not read."""
+
+_KINDS = {stat.S_IFIFO: "a FIFO", stat.S_IFCHR: "a character device", stat.S_IFBLK: "a block device",
+          stat.S_IFSOCK: "a socket", stat.S_IFLNK: "a symbolic link", stat.S_IFDIR: "a folder"}
 
 
 class CacheWarning(UserWarning):
@@ -60,6 +70,37 @@ def check_row(row, engine_key: str, case: Case) -> None:
             raise ValueError(f"a locked row needs a finite tau_D, got {tau_D!r}")
 
 
+class _NotAnEntry(Exception):
+    """What is at an entry's name is no regular file of at most MAX_ENTRY bytes."""
+
+
+def _why_not(st: os.stat_result) -> str | None:
+    """Why a file of this status is no entry, or None when it may be one."""
+    if not stat.S_ISREG(st.st_mode):
+        return f"{_KINDS.get(stat.S_IFMT(st.st_mode), 'a special file')}, not a regular file"
+    if st.st_size > MAX_ENTRY:
+        return f"{st.st_size} bytes, more than the {MAX_ENTRY} an entry may have"
+    return None
+
+
+def _read_entry(path: Path) -> str:
+    """The text of a regular file of at most MAX_ENTRY bytes, else _NotAnEntry.  lstat first, so
+    that a device or FIFO is never opened; O_NONBLOCK and O_NOFOLLOW so that one put there after
+    it neither blocks nor is followed (an OSError), fstat to check what was opened, and at most
+    MAX_ENTRY + 1 bytes read (it may grow after fstat)."""
+    why = _why_not(os.lstat(path))
+    if why is None:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOFOLLOW", 0))
+        with os.fdopen(fd, "rb") as f:
+            why = _why_not(os.fstat(fd))
+            if why is None:
+                data = f.read(MAX_ENTRY + 1)
+                if len(data) <= MAX_ENTRY:
+                    return data.decode()
+                why = f"more than the {MAX_ENTRY} bytes an entry may have"
+    raise _NotAnEntry(why)
+
+
 @dataclass(frozen=True)
 class Cache:
     """A cache folder (made and checked writable by ``open``)."""
@@ -84,9 +125,11 @@ class Cache:
         """The row of ``key``, or None when absent or bad (a bad entry is reported and moved aside)."""
         path = self.path(key)
         try:
-            text = path.read_text()
+            text = _read_entry(path)
         except FileNotFoundError:
             return None
+        except _NotAnEntry as err:
+            return self._heal(path, str(err))
         except (OSError, UnicodeDecodeError) as err:
             return self._heal(path, f"unreadable ({err})")
         try:
@@ -107,7 +150,7 @@ class Cache:
     def _heal(self, path: Path, why: str) -> None:
         bad = path.with_suffix(".bad")
         try:
-            os.replace(path, bad)
+            _move_aside(path, bad)
         except FileNotFoundError:      # a concurrent sweep on this cache moved it first
             pass
         except OSError as err:
@@ -117,3 +160,18 @@ class Cache:
         warnings.warn(f"bad cache entry {path}: {why}; moved to {bad.name} and computed again", CacheWarning,
                       stacklevel=3)
         return None
+
+
+def _move_aside(path: Path, bad: Path) -> None:
+    """Rename path to bad (a rename opens neither, so a FIFO does not block).  An earlier bad entry
+    of another kind in the way (a file where this is a folder, or the reverse) is removed first:
+    the newer one is kept; a folder only when empty."""
+    try:
+        os.replace(path, bad)
+    except FileNotFoundError:
+        raise
+    except OSError:
+        if not os.path.lexists(bad):
+            raise
+        (os.rmdir if bad.is_dir() and not bad.is_symlink() else os.unlink)(bad)
+        os.replace(path, bad)

@@ -1,0 +1,155 @@
+"""Issue 22, hardening of the edges a hostile new user reaches first: cache entries that are no
+regular file, Dask schedulers with no worker or no answer, bad input of every command, the help
+texts and `compare`'s output.  Commands run as a user runs them, in a subprocess, where a hang or
+an exit status is what is tested."""
+import json
+import os
+import socket
+import stat
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from boomdeploy.compare.cache import MAX_ENTRY
+
+TIMEOUT = 90        # s: far beyond what each command takes; only a hang reaches it
+
+
+def cli(*args, env=None, timeout=TIMEOUT):
+    p = subprocess.run([sys.executable, "-m", "boomdeploy", *args], capture_output=True, text=True,
+                       timeout=timeout, env=None if env is None else {**os.environ, **env})
+    return p.returncode, p.stdout, p.stderr
+
+
+def data_lines(csv_path: Path) -> list[str]:
+    return [line for line in csv_path.read_text().splitlines() if not line.startswith("#")]
+
+
+# ------------------------------------------------------------------ 1. cache entries of every kind
+
+def _socket(p: Path):
+    s = socket.socket(socket.AF_UNIX)
+    s.bind(str(p))
+    s.close()                       # the socket file stays
+
+
+def _huge(p: Path, size: int):
+    with open(p, "wb") as f:
+        f.truncate(size)            # sparse: no disk used
+
+
+def _symlink_to_entry(p: Path):
+    real = p.with_name("elsewhere")
+    os.replace(p, real)             # a valid entry, but reached through a link
+    p.symlink_to(real)
+
+
+def _folder_over_old_bad(p: Path):
+    p.unlink()
+    p.mkdir()
+    (p / "x").write_text("x")
+    p.with_suffix(".bad").write_text("an earlier bad entry")
+
+
+ENTRY_KINDS = {
+    "fifo": (lambda p: (p.unlink(), os.mkfifo(p)), "a FIFO"),
+    "symlink to /dev/zero": (lambda p: (p.unlink(), p.symlink_to("/dev/zero")), "a symbolic link"),
+    "symlink to /dev/null": (lambda p: (p.unlink(), p.symlink_to("/dev/null")), "a symbolic link"),
+    "dangling symlink": (lambda p: (p.unlink(), p.symlink_to(p.with_name("nowhere"))), "a symbolic link"),
+    "symlink to a valid entry": (_symlink_to_entry, "a symbolic link"),
+    "empty folder": (lambda p: (p.unlink(), p.mkdir()), "a folder"),
+    "folder over an old KEY.bad": (_folder_over_old_bad, "a folder"),
+    "socket": (lambda p: (p.unlink(), _socket(p)), "a socket"),
+    "one byte too big": (lambda p: _huge(p, MAX_ENTRY + 1), f"more than the {MAX_ENTRY}"),
+    "64 GB sparse file": (lambda p: _huge(p, 64 * 2**30), f"more than the {MAX_ENTRY}"),
+}
+if os.geteuid() == 0:               # mknod needs CAP_MKNOD
+    ENTRY_KINDS["character device (/dev/zero's)"] = (
+        lambda p: (p.unlink(), os.mknod(p, stat.S_IFCHR | 0o600, os.makedev(1, 5))), "a character device")
+
+
+def test_cache_entries_that_are_no_regular_file_are_moved_aside_and_computed_again(tmp_path):
+    """Each kind in one sweep (one point each): none is read (a FIFO or /dev/zero hung for ever),
+    each is a one-line warning naming its path and what it is, moved to KEY.bad (without
+    blocking), computed again, and the table equals the clean run's."""
+    values = ",".join(f"{0.1 * (i + 1):g}" for i in range(len(ENTRY_KINDS)))
+    cache, out = tmp_path / "c", tmp_path / "s.csv"
+    args = ("sweep", "--models", "f4", "--values", values, "--cache", str(cache), "--out", str(out),
+            "--workers", "1", "-q")
+    code, _, err = cli(*args)
+    assert code == 0, err
+    clean = data_lines(out)
+    entries = sorted(cache.glob("*.json"))
+    assert len(entries) == len(ENTRY_KINDS)
+    for entry, (make, _) in zip(entries, ENTRY_KINDS.values()):
+        make(entry)
+    code, stdout, err = cli(*args)
+    assert code == 0, err
+    assert f"{len(entries)} points ({len(entries)} computed, 0 from the cache)" in stdout
+    warnings = err.splitlines()
+    assert len(warnings) == len(entries), err
+    for entry, (kind, (_, what)) in zip(entries, ENTRY_KINDS.items()):
+        said = [w for w in warnings if str(entry) in w]
+        assert len(said) == 1 and what in said[0] and said[0].startswith("boomdeploy: warning: bad cache entry"), \
+            (kind, err)
+        assert os.path.lexists(entry.with_suffix(".bad")), kind
+        assert stat.S_ISREG(os.lstat(entry).st_mode), kind       # the recomputed entry, a plain file
+    assert data_lines(out) == clean
+    code, stdout, err = cli(*args)                              # healed: all read, nothing said
+    assert code == 0 and err == "" and f"0 computed, {len(entries)} from the cache" in stdout
+
+
+def test_a_fifo_put_after_the_check_is_opened_without_blocking(tmp_path):
+    """The race between lstat and open: lstat is made to say "regular file" while a FIFO is
+    there; the open does not wait for a writer, fstat finds the FIFO, and the entry is healed."""
+    script = f"""
+import os, stat, warnings
+from pathlib import Path
+from boomdeploy import Case
+from boomdeploy.compare import get_engine
+from boomdeploy.compare.cache import Cache, CacheWarning
+cache = Cache.open({str(tmp_path)!r})
+fifo = cache.path("k")
+os.mkfifo(fifo)
+real_lstat = os.lstat
+small = cache.path("small")
+small.write_text("{{}}")
+regular = real_lstat(small)
+os.lstat = lambda p, *a, **kw: regular if Path(p) == fifo else real_lstat(p, *a, **kw)
+with warnings.catch_warnings(record=True) as w:
+    warnings.simplefilter("always")
+    assert cache.load("k", get_engine("f4").key, Case(1.0)) is None
+os.lstat = real_lstat
+assert len(w) == 1 and w[0].category is CacheWarning and "a FIFO" in str(w[0].message), [str(x.message) for x in w]
+assert stat.S_ISFIFO(os.lstat(fifo.with_suffix(".bad")).st_mode) and not os.path.lexists(fifo)
+print("ok")
+"""
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=TIMEOUT)
+    assert p.returncode == 0 and p.stdout.strip() == "ok", p.stderr
+
+
+def _cache_kind(tmp_path: Path, kind: str) -> Path:
+    p = tmp_path / "cache"
+    if kind == "fifo":
+        os.mkfifo(p)
+    elif kind == "regular file":
+        p.write_text("x")
+    elif kind == "symlink to /dev/zero":
+        p.symlink_to("/dev/zero")
+    elif kind == "dangling symlink":
+        p.symlink_to(tmp_path / "nowhere")
+    elif kind == "below a file":
+        (tmp_path / "f").write_text("x")
+        p = tmp_path / "f" / "cache"
+    return p
+
+
+@pytest.mark.parametrize("kind", ["fifo", "regular file", "symlink to /dev/zero", "dangling symlink", "below a file"])
+def test_a_cache_folder_that_is_no_folder_is_refused_at_once(kind, tmp_path):
+    cache = _cache_kind(tmp_path, kind)
+    code, stdout, err = cli("sweep", "--models", "f4", "--values", "0.5", "--cache", str(cache), "--out",
+                            str(tmp_path / "s.csv"), "--workers", "1", "-q")
+    assert code == 2 and len(err.splitlines()) == 1 and "--cache" in err and "Traceback" not in err, err
+    assert stdout == "" and not (tmp_path / "s.csv").exists()
