@@ -395,6 +395,10 @@ def _sweep(args) -> int:
         raise ParameterError("--workers: a Dask --scheduler runs on its own workers; give one of the two")
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers must be >= 1, got {args.workers}")
+    if args.scheduler is not None:
+        from .compare.sweep import check_scheduler
+
+        check_scheduler("--scheduler", args.scheduler)
     _check_out(args.out)                # the arguments first, then the file system (it loads compare/)
     from .compare import sweep, write_table
     from .compare.files import check_folder

@@ -10,19 +10,29 @@ not cached, so the next run tries it again.
 Ctrl-C is an interrupt, never a failure: it ends the sweep at once (pool workers ignore SIGINT
 and are killed by the parent), and what finished before it is in the cache.  Workers end with
 their parent however it dies (``_worker_init``).
+
+On a Dask scheduler (``_on_dask``) the client stores each row as it arrives.  A scheduler with no
+worker connected, at the start or later, is reported at once (a NoWorkerWarning naming it); if
+none joins within ``worker-wait`` seconds the sweep stops with a TimeoutError, and a lost
+scheduler stops it with an OSError, the finished points in the cache either way.
 """
 from __future__ import annotations
 
 import hashlib
+import ipaddress
 import json
+import logging
+import math
 import os
+import re
 import signal
 import sys
 import threading
 import time
+import warnings
 from collections.abc import Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from contextlib import contextmanager
+from concurrent.futures import CancelledError, ProcessPoolExecutor, as_completed
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass
 
 from ..case import Case, ParameterError
@@ -137,6 +147,147 @@ def _kill_workers(pool: ProcessPoolExecutor) -> None:
     pool.shutdown(wait=False, cancel_futures=True)
 
 
+WORKER_WAIT = 300.0
+"""Seconds a Dask sweep goes on with no worker connected before it stops: long enough for workers
+started by hand after the sweep, or granted by a batch queue within minutes; a queue slower than
+that sets dask's config ``boomdeploy.worker-wait`` (env DASK_BOOMDEPLOY__WORKER_WAIT, inf for ever)."""
+
+POLL = 1.0
+"""Seconds between the Dask sweep's looks at its scheduler's workers (one small request each)."""
+
+
+_HOST = re.compile(r"[A-Za-z0-9]([A-Za-z0-9._-]*[A-Za-z0-9])?")   # a DNS name (RFC 1123), or IPv4
+
+
+def _is_ip(host: str) -> bool:
+    try:
+        ipaddress.ip_address(host)
+    except ValueError:
+        return False
+    return True
+
+
+@contextmanager
+def _logging_off(name: str) -> Iterator[None]:
+    log = logging.getLogger(name)
+    before, log.disabled = log.disabled, True
+    try:
+        yield
+    finally:
+        log.disabled = before
+
+
+class NoWorkerWarning(UserWarning):
+    """A Dask sweep's scheduler has no worker connected: nothing runs until one joins."""
+
+
+def check_scheduler(name: str, address) -> str:
+    """The address of a Dask scheduler as dask.distributed reads it, ``[scheme://]host:port``
+    (tcp when no scheme; port 1..65535), else a ParameterError naming ``name``.  Only its form:
+    whether a scheduler answers there is known when the sweep connects."""
+    try:
+        from distributed.comm import registry
+        from distributed.comm.addressing import get_address_host_port, parse_address
+    except ImportError:
+        raise ParameterError(f"{name}: a Dask scheduler needs dask.distributed "
+                             "(pip install 'boomdeploy[dask]')") from None
+    if not isinstance(address, str):
+        raise ParameterError(f"{name} must be an address string, got {type(address).__name__}")
+    form = "an address of the form [tcp://]host:port"
+    try:
+        scheme, _ = parse_address(address, strict=False)
+    except ValueError as err:
+        raise ParameterError(f"{name} {address!r} is not {form}: {err}") from None
+    if scheme not in registry.backends:
+        raise ParameterError(f"{name} {address!r}: unknown scheme {scheme!r} (known: "
+                             f"{', '.join(sorted(registry.backends))})")
+    if scheme == "inproc":              # a scheduler in this process (LocalCluster(processes=False))
+        if address.split("/")[3:4] != [str(os.getpid())]:
+            raise ParameterError(f"{name} {address!r}: an inproc address is of a scheduler in the same process "
+                                 f"(inproc://HOST/{os.getpid()}/N)")
+        return address
+    try:
+        host, port = get_address_host_port(address)
+    except ValueError as err:
+        raise ParameterError(f"{name} {address!r} is not {form}: {err}") from None
+    if not _HOST.fullmatch(host) and not _is_ip(host):
+        raise ParameterError(f"{name} {address!r} is not {form}: {host!r} is no host name or IP address")
+    if not 1 <= port <= 65535:
+        raise ParameterError(f"{name} {address!r}: port {port} is not in 1..65535")
+    return address
+
+
+def _worker_wait(seconds) -> float:
+    """worker_wait, or dask's config ``boomdeploy.worker-wait``, or WORKER_WAIT; >= 0 seconds."""
+    import dask
+    from dask.utils import parse_timedelta
+
+    given = seconds is not None
+    value = seconds if given else dask.config.get("boomdeploy.worker-wait", WORKER_WAIT)
+    name = "worker_wait" if given else "boomdeploy.worker-wait (dask config, DASK_BOOMDEPLOY__WORKER_WAIT)"
+    try:
+        value = math.inf if value in ("inf", math.inf) else float(parse_timedelta(value, default="seconds"))
+    except (TypeError, ValueError, KeyError, AttributeError):      # what parse_timedelta raises on a non-time
+        raise ParameterError(f"{name} must be seconds (e.g. 300, '5m' or inf), got {value!r}") from None
+    if not value >= 0:
+        raise ParameterError(f"{name} must be >= 0 seconds, got {value!r}")
+    return value
+
+
+def _on_dask(address: str, chunks, cache: Cache | None, record, worker_wait: float) -> None:
+    """The chunks on a Dask scheduler, each chunk's rows stored (its workers may not see the cache)
+    and recorded as it arrives.  A scheduler that cannot be reached within dask's connect time-out
+    (``distributed.comm.timeouts.connect``, 30 s by default) or that goes away is an OSError; one
+    with no worker for ``worker_wait`` seconds (warned at once) a TimeoutError."""
+    from distributed import Client, wait
+
+    kept = f"in the cache {cache.folder}" if cache is not None else "lost: no cache"
+    try:
+        client = Client(address)
+    except OSError as err:
+        raise OSError(f"no Dask scheduler answers at {address} ({err}); nothing was computed") from None
+    try:
+        pending = {client.submit(_run_chunk, c, pure=False) for c in chunks}
+        computed, alone_since = 0, None
+
+        def stopped(why: str) -> str:
+            return f"{why}: stopped; the {computed} points computed before are {kept}"
+
+        while pending:
+            try:
+                workers = len(client.nthreads()) if client.status == "running" else None
+            except OSError:
+                workers = None
+            if workers is None:
+                raise OSError(stopped(f"lost the Dask scheduler {address}"))
+            if workers:
+                alone_since = None
+            elif alone_since is None:
+                alone_since = time.monotonic()
+                warnings.warn(f"no worker is connected to the Dask scheduler {address}: waiting "
+                              f"{worker_wait:g} s for one, then stopping", NoWorkerWarning, stacklevel=3)
+            elif time.monotonic() - alone_since > worker_wait:
+                raise TimeoutError(stopped(f"no worker connected to the Dask scheduler {address} "
+                                           f"for {worker_wait:g} s"))
+            try:
+                done, pending = wait(pending, timeout=POLL, return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                continue
+            except CancelledError:      # dask cancels every future when the scheduler goes away
+                raise OSError(stopped(f"lost the Dask scheduler {address} (its tasks were cancelled)")) from None
+            for fut in done:
+                pairs = fut.result()
+                if cache is not None:
+                    for key, r in pairs:
+                        cache.store(key, r)
+                computed += len(pairs)
+                record(pairs)
+    finally:
+        # after a lost scheduler dask logs its cancelled reconnection as a traceback: said above in one line
+        with _logging_off("distributed.client") if client.status != "running" else nullcontext():
+            client.close()
+
+
 @dataclass(frozen=True)
 class SweepResult:
     rows: list[dict]        # in the order of the points
@@ -163,12 +314,13 @@ class SweepResult:
 def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathLike | None = None,
           workers: int | None = None, scheduler: str | None = None, progress: Progress | bool = True,
           chunk: int | None = None, refresh: bool = False,
-          pool: ProcessPoolExecutor | None = None) -> SweepResult:
+          pool: ProcessPoolExecutor | None = None, worker_wait: float | None = None) -> SweepResult:
     """Every engine on every case.  workers: processes of a local pool (default: all cores; 1
     runs in this process); pool: a pool of ``workers`` processes to use instead of a new one (a
     job of many sweeps keeps one: its workers load each compiled level once, not once a sweep;
-    its owner ends it, also on an error); scheduler: the address of a Dask distributed scheduler instead;
-    refresh: compute every point again (the cache is written, not read); progress: a Progress
+    its owner ends it, also on an error); scheduler: the address of a Dask distributed scheduler instead
+    (``check_scheduler``); worker_wait: seconds it may go on with no worker connected before it stops
+    (default: dask's config ``boomdeploy.worker-wait``, else WORKER_WAIT; inf: for ever); refresh: compute every point again (the cache is written, not read); progress: a Progress
     whose current stage counts these points (compare/progress.py), True for a display of this
     sweep alone, False for none.  Before the first point: each engine's optional ``check(case)``
     (e.g. the Exudyn cost guard) and the cache folder's writability, so a sweep that cannot
@@ -179,6 +331,9 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     if workers < 1:
         raise ParameterError(f"workers must be >= 1, got {workers}")
+    if scheduler is not None:
+        check_scheduler("scheduler", scheduler)
+        worker_wait = _worker_wait(worker_wait)
     for p in unique.values():
         check = getattr(p.engine, "check", None)
         if check is not None:
@@ -205,16 +360,7 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
     with counting(progress, f"sweep of {', '.join(sorted({e.name for e in engines}))}", len(points),
                   cached=len(points) - len(todo)) as bar:
         if scheduler is not None:
-            from dask.distributed import Client, as_completed as dask_completed
-
-            with Client(scheduler) as client:   # its workers may not see the cache: stored here
-                futures = [client.submit(_run_chunk, c, pure=False) for c in chunks]
-                for fut in dask_completed(futures):
-                    pairs = fut.result()
-                    if cache is not None:
-                        for key, r in pairs:
-                            cache.store(key, r)
-                    record(pairs)
+            _on_dask(scheduler, chunks, cache, record, worker_wait)
         elif pool is not None and chunks:
             for fut in as_completed([pool.submit(_run_chunk, c, cache) for c in chunks]):
                 record(fut.result())

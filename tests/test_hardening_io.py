@@ -3,6 +3,7 @@ regular file, Dask schedulers with no worker or no answer, bad input of every co
 texts and `compare`'s output.  Commands run as a user runs them, in a subprocess, where a hang or
 an exit status is what is tested."""
 import json
+import math
 import os
 import socket
 import stat
@@ -153,3 +154,141 @@ def test_a_cache_folder_that_is_no_folder_is_refused_at_once(kind, tmp_path):
                             str(tmp_path / "s.csv"), "--workers", "1", "-q")
     assert code == 2 and len(err.splitlines()) == 1 and "--cache" in err and "Traceback" not in err, err
     assert stdout == "" and not (tmp_path / "s.csv").exists()
+
+
+# ------------------------------------------------------------------ 2, 3. Dask schedulers
+
+def slow_f4(case, seconds="0.4"):
+    """An engine word for the Dask tests (``test_hardening_io:slow_f4``): the f4 level, slowed
+    so that a sweep is still running when its workers or its scheduler are taken away."""
+    import time
+
+    from boomdeploy.reduced import deploy
+
+    time.sleep(float(seconds))
+    return deploy(case, "f4")
+
+
+TESTS = Path(__file__).resolve().parent
+DASK_ENV = {"DASK_BOOMDEPLOY__WORKER_WAIT": "3", "DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT": "3s",
+            "PYTHONPATH": os.pathsep.join([str(TESTS), os.environ.get("PYTHONPATH", "")])}
+
+
+@pytest.fixture
+def cluster(monkeypatch):
+    """A local Dask scheduler on 127.0.0.1 with no worker; its workers (added by a test) can
+    import this module (slow_f4)."""
+    distributed = pytest.importorskip("distributed")
+    monkeypatch.setenv("PYTHONPATH", DASK_ENV["PYTHONPATH"])
+    with distributed.LocalCluster(n_workers=0, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cl:
+        yield cl
+
+
+def dask_sweep(tmp_path, scheduler, values="0.1,0.2", models="f4"):
+    return subprocess.Popen(
+        [sys.executable, "-m", "boomdeploy", "sweep", "--models", models, "--values", values, "--cache",
+         str(tmp_path / "c"), "--out", str(tmp_path / "s.csv"), "-q", "--scheduler", scheduler],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=TESTS, env={**os.environ, **DASK_ENV})
+
+
+@pytest.mark.parametrize("address", [
+    "garbage", "tcp://127.0.0.1", "tcp://[::1]", "", " ", "tcp://:8786", "127.0.0.1:", "tcp://127.0.0.1:0",
+    "tcp://127.0.0.1:65536", "tcp://127.0.0.1:-1", "tcp://127.0.0.1:port", "foo://127.0.0.1:8786",
+    "http//127.0.0.1:8786", " tcp://127.0.0.1:8786", "inproc://127.0.0.1/1/1",
+])
+def test_a_malformed_scheduler_address_is_bad_input_checked_first(address, tmp_path):
+    code, stdout, err = cli("sweep", "--values", "0.5", "--cache", str(tmp_path / "c"), "--out",
+                            str(tmp_path / "s.csv"), "-q", "--scheduler", address)
+    assert code == 2 and len(err.splitlines()) == 1 and "--scheduler" in err and "Traceback" not in err, err
+    assert stdout == "" and not (tmp_path / "c").exists()        # before anything was made
+
+
+def test_an_unreachable_scheduler_is_one_line_naming_it(tmp_path):
+    with socket.socket() as s:          # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        address = f"tcp://127.0.0.1:{s.getsockname()[1]}"
+    p = dask_sweep(tmp_path, address)
+    stdout, err = p.communicate(timeout=TIMEOUT)
+    assert p.returncode == 1 and stdout == "", err
+    assert err.splitlines()[-1].startswith(f"boomdeploy: error: no Dask scheduler answers at {address}")
+    assert "Traceback" not in err and "nothing was computed" in err
+
+
+def test_a_scheduler_with_no_worker_is_said_at_once_then_the_sweep_stops(cluster, tmp_path):
+    p = dask_sweep(tmp_path, cluster.scheduler_address)
+    stdout, err = p.communicate(timeout=TIMEOUT)
+    lines = err.splitlines()
+    assert p.returncode == 1 and stdout == "", err
+    assert lines[0] == (f"boomdeploy: warning: no worker is connected to the Dask scheduler "
+                        f"{cluster.scheduler_address}: waiting 3 s for one, then stopping"), err
+    assert lines[-1] == (f"boomdeploy: error: no worker connected to the Dask scheduler {cluster.scheduler_address} "
+                         f"for 3 s: stopped; the 0 points computed before are in the cache {tmp_path / 'c'}"), err
+    assert "Traceback" not in err
+
+
+def _cached(tmp_path) -> int:
+    return len(list((tmp_path / "c").glob("*.json")))
+
+
+def _wait_for_points(p, tmp_path, n):
+    import time
+
+    t0 = time.monotonic()
+    while _cached(tmp_path) < n:
+        assert p.poll() is None, p.communicate()
+        assert time.monotonic() - t0 < TIMEOUT, "no point finished"
+        time.sleep(0.1)
+
+
+VALUES = ",".join(f"{0.1 * i:g}" for i in range(1, 13))     # 12 points of 0.4 s
+
+
+def test_workers_gone_mid_sweep_is_said_the_sweep_stops_and_resumes_from_the_cache(cluster, tmp_path):
+    cluster.scale(1)
+    p = dask_sweep(tmp_path, cluster.scheduler_address, VALUES, "test_hardening_io:slow_f4")
+    _wait_for_points(p, tmp_path, 2)
+    cluster.scale(0)
+    stdout, err = p.communicate(timeout=TIMEOUT)
+    done = _cached(tmp_path)
+    assert p.returncode == 1 and stdout == "", err
+    assert f"boomdeploy: warning: no worker is connected to the Dask scheduler {cluster.scheduler_address}" in err
+    assert err.splitlines()[-1].startswith(
+        f"boomdeploy: error: no worker connected to the Dask scheduler {cluster.scheduler_address} for 3 s: stopped; "
+        f"the {done} points computed before are in the cache"), err
+    assert 2 <= done < 12
+    code, stdout, err = cli("sweep", "--models", "test_hardening_io:slow_f4", "--values", VALUES, "--cache",
+                            str(tmp_path / "c"), "--out", str(tmp_path / "s.csv"), "-q", "--workers", "1",
+                            env={"PYTHONPATH": DASK_ENV["PYTHONPATH"]})
+    assert code == 0 and f"12 points ({12 - done} computed, {done} from the cache)" in stdout, err
+
+
+def test_a_scheduler_gone_mid_sweep_stops_it_in_one_line(cluster, tmp_path):
+    cluster.scale(1)
+    p = dask_sweep(tmp_path, cluster.scheduler_address, VALUES, "test_hardening_io:slow_f4")
+    _wait_for_points(p, tmp_path, 2)
+    cluster.close()
+    stdout, err = p.communicate(timeout=TIMEOUT)
+    done = _cached(tmp_path)
+    assert p.returncode == 1 and stdout == "", err
+    assert err.splitlines()[-1].startswith(
+        f"boomdeploy: error: lost the Dask scheduler {cluster.scheduler_address}"), err
+    assert f"stopped; the {done} points computed before are in the cache" in err.splitlines()[-1]
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("wait", [-1, math.nan, "soon", "-5s", [3]])
+def test_a_bad_worker_wait_is_refused_before_the_sweep(wait, tmp_path):
+    from boomdeploy import Case, ParameterError
+    from boomdeploy.compare import get_engine, sweep
+
+    with pytest.raises(ParameterError, match="worker_wait"):
+        sweep([get_engine("f4")], [Case(0.5)], scheduler="tcp://127.0.0.1:8786", worker_wait=wait,
+              cache_dir=tmp_path / "c", progress=False)
+    assert not (tmp_path / "c").exists()
+
+
+def test_a_bad_worker_wait_in_the_environment_is_exit_2_naming_it(tmp_path):
+    code, _, err = cli("sweep", "--values", "0.5", "--cache", str(tmp_path / "c"), "--out", str(tmp_path / "s.csv"),
+                       "-q", "--scheduler", "tcp://127.0.0.1:8786", env={"DASK_BOOMDEPLOY__WORKER_WAIT": "soon"})
+    assert code == 2 and len(err.splitlines()) == 1 and "DASK_BOOMDEPLOY__WORKER_WAIT" in err, err
