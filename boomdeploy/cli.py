@@ -103,7 +103,10 @@ def _parser() -> argparse.ArgumentParser:
     cmp_.add_argument("--models", default="f4,linear", help=ENGINE_WORDS)
     _add_case_arguments(cmp_)
     cmp_.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS")
-    cmp_.add_argument("--out", help="also write the table to this .csv or .md file")
+    cmp_.add_argument("--out", help="also write the table, with the case, engines, results and versions in its "
+                      "header, to this .csv or .md file (default: none)")
+    cmp_.add_argument("--json", action="store_true", help="print one JSON object instead of the table: the case, "
+                      "the engines, each result and the table's rows")
     _add_allow_expensive(cmp_)
 
     sw = sub.add_parser("sweep", help="models over a range of one parameter; writes a CSV")
@@ -331,7 +334,7 @@ def _compare(args) -> int:
     if args.out:
         _check_out(args.out)
     from .compare import compare_case, write_table
-    from .compare.files import markdown_text
+    from .compare.files import markdown_table, table_record
 
     engines = _engines(args.models, args.post_lock, args.allow_expensive)
     if len(engines) < 2:
@@ -347,10 +350,13 @@ def _compare(args) -> int:
     meta = {"case": case.as_dict(), "reference": engines[0].name, "engines": [_describe(e) for e in engines],
             "results": [{k: v for k, v in r.summary().items() if k not in ("case", "provenance", "info")}
                         for r in results]}
-    print(markdown_text(rows, meta, f"Errors against {engines[0].name}"), end="")
-    for r in results:       # the table says "failed"; why, where the user reads it
-        if not r.locked:
-            print(f"{r.model}: {r.status.value}: {r.reason}")
+    if args.json:           # all of it, one object; the table alone otherwise (the rest is in --out's header)
+        print(json.dumps(table_record(rows, meta), indent=2, allow_nan=False))
+    else:
+        print(markdown_table(rows), end="")
+        for r in results:   # the table says "failed"; why, where the user reads it
+            if not r.locked:
+                print(f"{r.model}: {r.status.value}: {r.reason}")
     if args.out:
         write_table(args.out, rows, meta, f"Errors against {engines[0].name}")
     return 0

@@ -96,14 +96,37 @@ def csv_text(rows: list[dict], meta: dict) -> str:
     return out.getvalue()
 
 
-def markdown_text(rows: list[dict], meta: dict, title: str) -> str:
+def markdown_table(rows: list[dict]) -> str:
+    """The rows as a Markdown table alone (an empty cell is '-')."""
     rows = _dicts(rows)
     cols = columns(rows)
-    lines = [f"# {title}", ""]
-    lines += [f"- {key}: `{json.dumps(value, sort_keys=True)}`" for key, value in {**meta, "provenance": stamp()}.items()]
-    lines += ["", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     lines += ["| " + " | ".join(_cell(r.get(c)) or "-" for c in cols) + " |" for r in rows]
     return "\n".join(lines) + "\n"
+
+
+def markdown_text(rows: list[dict], meta: dict, title: str) -> str:
+    """A Markdown file: the title, the provenance and the caller's metadata as a list, the table."""
+    lines = [f"# {title}", ""]
+    lines += [f"- {key}: `{json.dumps(value, sort_keys=True)}`" for key, value in {**meta, "provenance": stamp()}.items()]
+    return "\n".join(lines) + "\n\n" + markdown_table(rows)
+
+
+def table_record(rows: list[dict], meta: dict) -> dict:
+    """A table as one object for JSON (``json.dumps(..., allow_nan=False)`` takes it): the caller's
+    metadata, the rows and the provenance; nan is null (absent, as the tables' empty cells),
+    +-inf is "inf"/"-inf" (as Case.as_dict writes m_R)."""
+    return _finite({**meta, "rows": _dicts(rows), "provenance": stamp()})
+
+
+def _finite(x):
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None if math.isnan(x) else ("inf" if x > 0 else "-inf")
+    return x
 
 
 def write_table(path: Path, rows: list[dict], meta: dict, title: str = "boomdeploy table") -> Path:

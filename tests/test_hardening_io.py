@@ -292,3 +292,42 @@ def test_a_bad_worker_wait_in_the_environment_is_exit_2_naming_it(tmp_path):
     code, _, err = cli("sweep", "--values", "0.5", "--cache", str(tmp_path / "c"), "--out", str(tmp_path / "s.csv"),
                        "-q", "--scheduler", "tcp://127.0.0.1:8786", env={"DASK_BOOMDEPLOY__WORKER_WAIT": "soon"})
     assert code == 2 and len(err.splitlines()) == 1 and "DASK_BOOMDEPLOY__WORKER_WAIT" in err, err
+
+
+# ------------------------------------------------------------------ 6. compare's output
+
+COMPARE_CASES = [
+    ("--k", "0.5", "--models", "f4,linear,f1"),                            # a failed model: nan cells
+    ("--k", "0.3", "--m-R", "2", "--zeta", "0.02", "--models", "f4,rigid", "--post-lock", "1"),
+    ("--k", "1", "--models", "ritz:modes=2,ritz:modes=4"),                 # one engine twice: named by word
+]
+
+
+@pytest.mark.parametrize("args", COMPARE_CASES)
+def test_compare_prints_its_table_first_and_the_rest_only_with_json(args, tmp_path):
+    code, table, err = cli("compare", *args, "--out", str(tmp_path / "e.csv"))
+    assert code == 0, err
+    lines = table.splitlines()
+    assert lines[0].startswith("| model | against | status |") and lines[1].startswith("|---|")
+    rows = [line for line in lines if line.startswith("| ") and not line.startswith("| model")]
+    models = args[args.index("--models") + 1].split(",")
+    assert [r.split(" | ")[0][2:] for r in rows] == models[1:]
+    assert "provenance" not in table and '"case"' not in table and "engines" not in table
+    head = (tmp_path / "e.csv").read_text().splitlines()
+    assert [h.split(":")[0] for h in head[:5]] == ["# case", "# reference", "# engines", "# results", "# provenance"]
+
+    code, out, err = cli("compare", *args, "--json", "--out", str(tmp_path / "j.md"))
+    assert code == 0, err
+    record = json.loads(out, parse_constant=lambda c: pytest.fail(f"{c} is not JSON"))   # one object, nothing else
+    assert set(record) == {"case", "reference", "engines", "results", "rows", "provenance"}
+    assert record["reference"] == models[0] and len(record["results"]) == len(models)
+    assert [r["model"] for r in record["rows"]] == models[1:]
+    assert record["provenance"]["boomdeploy"] and record["case"]["k"] == float(args[1])
+    for r in record["rows"]:            # the same numbers as the table (nan: null, its empty cell)
+        csv_row = next(line for line in data_lines(tmp_path / "e.csv")[1:] if line.startswith(r["model"] + ","))
+        cells = csv_row.split(",")[4:17]
+        values = [r[c] for c in ("tau_end", "theta_max_abs", "theta_rms", "v_max_abs", "v_rms", "w_max_abs",
+                                 "w_rms", "d_tau_D", "d_w_lock", "d_M_R_peak", "bars_tau_D", "bars_w_lock",
+                                 "bars_M_R_peak")]
+        assert cells == ["" if v is None else f"{v:.10g}" for v in values]
+    assert (tmp_path / "j.md").read_text().startswith(f"# Errors against {record['reference']}\n\n- case: ")
