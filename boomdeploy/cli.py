@@ -1,4 +1,4 @@
-"""The command line: ``boomdeploy run ...`` (and the commands later layers add).
+"""Deploy flexible space booms on reduced or full models: run, compare, sweep, simulate, certify, reproduce.
 
 Exit status: 0 done (``run``: locked), 2 bad input (a one-line message naming the parameter),
 3 ``run`` ended without lock-up, 4 ``run`` failed, 1 any other error (one line, no traceback),
@@ -36,7 +36,8 @@ def _modes(text: str) -> int:
 
 def _add_case_arguments(p: argparse.ArgumentParser, k_required: bool = True) -> None:
     # defaults are Case's (None here: a sweep can tell a given value from a default)
-    p.add_argument("--k", type=_number, required=k_required, help="stiffness parameter k = kbar L / EI (> 0)")
+    p.add_argument("--k", type=_number, required=k_required, help="stiffness parameter k = kbar L / EI (> 0)"
+                   + ("; required" if k_required else "; required unless --param k (no default)"))
     p.add_argument("--m-T", dest="m_T", type=_number, help="tip mass / boom mass (>= 0; default 1)")
     p.add_argument("--m-R", dest="m_R", type=_number,
                    help="half hub mass / boom mass (> 0, or inf for a fixed hub; default inf)")
@@ -50,13 +51,14 @@ def _given(args) -> dict:
 
 def _add_allow_expensive(p: argparse.ArgumentParser) -> None:
     p.add_argument("--allow-expensive", dest="allow_expensive", action="store_true",
-                   help="Exudyn: run even where the estimated cost (elements x steps) is far beyond the usual")
+                   help="Exudyn: run even where the estimated cost (elements x steps) is far beyond the usual "
+                        "(default: such a run is refused, with its estimate)")
 
 
 def _add_quiet(p: argparse.ArgumentParser) -> None:
     # --no-progress: the earlier spelling, kept so that scripts written for it still run
     p.add_argument("-q", "--quiet", "--no-progress", dest="quiet", action="store_true",
-                   help="no progress display (otherwise on stderr: stage, runs done of all, time left)")
+                   help="no progress display (default: on stderr, the stage, runs done of all, time left)")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -68,6 +70,8 @@ class _Parser(argparse.ArgumentParser):
 
 ENGINE_WORDS = ("comma-separated engine words: levels, ritz[:modes=N], exudyn[:n_el=N:dtau=D], mujoco[:n=N:dt=D], installed "
                 "plug-in names, package.module:callable[:opt=val...] (docs/engines.md)")
+POST_LOCK = ("also solve the post-lock-up vibration for this many periods of its first mode (default: none, "
+             "deployment only)")
 FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta"}
 
 
@@ -84,8 +88,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--modes", type=_modes, help="ritz: number of modes N (default 2, 4, 8, 16 for k up to "
                      "0.3, 2, 10, beyond: tau_D within the full model's error bar + 1e-3; docs/ritz.md)")
     _add_case_arguments(run)
-    run.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS",
-                     help="also solve the post-lock-up vibration for this many periods of its first mode")
+    run.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS", help=POST_LOCK)
     run.add_argument("--n-el", dest="n_el", type=int,
                      help="Exudyn: cable elements per boom (default: chosen and refined to --tol-*)")
     run.add_argument("--dtau", type=_number, help="Exudyn: time step in tau (default: chosen and refined)")
@@ -97,49 +100,57 @@ def _parser() -> argparse.ArgumentParser:
                      help="no lock-up by this tau is status no-lockup (default: 3 damped rigid lock-up "
                           "times, at least 10 for Exudyn and 100 for the reduced levels)")
     _add_allow_expensive(run)
-    run.add_argument("--json", action="store_true", help="print one JSON object")
+    run.add_argument("--json", action="store_true", help="print one JSON object (default: a table)")
 
     cmp_ = sub.add_parser("compare", help="one case on several models: the error table against the first")
-    cmp_.add_argument("--models", default="f4,linear", help=ENGINE_WORDS)
+    cmp_.add_argument("--models", default="f4,linear", help=ENGINE_WORDS + "; the first is the reference "
+                      "(default f4,linear)")
     _add_case_arguments(cmp_)
-    cmp_.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS")
+    cmp_.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS", help=POST_LOCK)
     cmp_.add_argument("--out", help="also write the table, with the case, engines, results and versions in its "
                       "header, to this .csv or .md file (default: none)")
     cmp_.add_argument("--json", action="store_true", help="print one JSON object instead of the table: the case, "
-                      "the engines, each result and the table's rows")
+                      "the engines, each result and the table's rows (default: the table)")
     _add_allow_expensive(cmp_)
 
     sw = sub.add_parser("sweep", help="models over a range of one parameter; writes a CSV")
-    sw.add_argument("--models", default="f4", help=ENGINE_WORDS)
-    sw.add_argument("--param", choices=("k", "m_T", "m_R", "zeta", "n_el"), default="k")
+    sw.add_argument("--models", default="f4", help=ENGINE_WORDS + " (default f4)")
+    sw.add_argument("--param", choices=("k", "m_T", "m_R", "zeta", "n_el"), default="k",
+                    help="the parameter swept: a case parameter, or n_el, the elements per boom of --models exudyn "
+                         "(default k)")
     grid = sw.add_mutually_exclusive_group(required=True)
     grid.add_argument("--values", help="comma-separated values of the parameter")
     grid.add_argument("--logspace", nargs=3, metavar=("START", "STOP", "N"), help="N log-spaced values")
     grid.add_argument("--linspace", nargs=3, metavar=("START", "STOP", "N"), help="N evenly spaced values")
     _add_case_arguments(sw, k_required=False)
-    sw.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS")
+    sw.add_argument("--post-lock", dest="post_lock", type=_number, metavar="PERIODS", help=POST_LOCK)
     sw.add_argument("--out", default="sweep.csv", help="CSV of all points (default sweep.csv); failures "
                     "go to the same name with .failures.csv")
     sw.add_argument("--cache", default=".boomdeploy-cache", help="cache folder (default .boomdeploy-cache)")
     sw.add_argument("--no-cache", action="store_true",
-                    help="compute every point again (the results still go to the cache)")
+                    help="compute every point again, the results still going to the cache (default: points "
+                         "in the cache are read, not computed)")
     sw.add_argument("--workers", type=int, help="local processes (default: all cores)")
-    sw.add_argument("--scheduler", help="address of a Dask distributed scheduler to run on instead")
+    sw.add_argument("--scheduler", metavar="ADDR", help="run on this Dask distributed scheduler, "
+                    "[tcp://]host:port, instead of local processes (default: none)")
     _add_quiet(sw)
     _add_allow_expensive(sw)
 
     sim = sub.add_parser("simulate", help="run a scenario file (TOML: hub, booms, end) on the Exudyn model")
     sim.add_argument("file", help="scenario file (.toml), e.g. examples/tri_boom.toml")
-    sim.add_argument("--json", action="store_true", help="print one JSON object")
-    sim.add_argument("--out", help="also write the histories (CSV) and the summary (JSON) into this folder")
-    sim.add_argument("--nondimensional", action="store_true", help="outputs over the scenario's [scales]")
+    sim.add_argument("--json", action="store_true", help="print one JSON object (default: a summary table)")
+    sim.add_argument("--out", help="also write the histories (CSV) and the summary (JSON) into this folder "
+                     "(default: none)")
+    sim.add_argument("--nondimensional", action="store_true", help="outputs over the scenario's [scales] "
+                     "(default: in the scenario's units)")
     sim.add_argument("--shapes-at", dest="shapes_at", metavar="T1,T2,...",
                      help="boom shapes at these instants (in the scenario's time unit), written to "
-                          "--out as NAME_shapes.csv")
+                          "--out as NAME_shapes.csv (default: none)")
     _add_allow_expensive(sim)
     sim.add_argument("--every", type=float, metavar="DT",
                      help="with --out: one CSV row per DT of time (in the units of the t column) and at "
-                          "each lock-up, instead of every solver step; the summary still reads every step")
+                          "each lock-up, instead of every solver step; the summary still reads every step "
+                          "(default: every step)")
 
     cert = sub.add_parser("certify", help="certify an engine against the reference table: DIR/report.md, "
                           "report.html, errors.csv; exit status 0 when it passes, 5 when not")
@@ -150,12 +161,13 @@ def _parser() -> argparse.ArgumentParser:
     cert.add_argument("--workers", type=int, help="local processes (default: all cores)")
     cert.add_argument("--convergence", type=int, metavar="N", help="reference cases rerun on the engine's "
                       "refined discretisation (default 3; 0: none)")
-    cert.add_argument("--no-plots", action="store_true", help="no history plots")
+    cert.add_argument("--no-plots", action="store_true", help="no history plots (default: plots in DIR/figures/)")
     _add_quiet(cert)
 
     rep = sub.add_parser("reproduce", help="regenerate the memo's figures 3-9, check its claims, and more")
     rep.add_argument("--out", default="out", help="output folder (default out/); its cache/ makes reruns cheap")
-    rep.add_argument("--quick", action="store_true", help="coarse grids and meshes (minutes -> seconds)")
+    rep.add_argument("--quick", action="store_true", help="coarse grids and meshes, minutes -> seconds "
+                     "(default: the full grids)")
     rep.add_argument("--workers", type=int, help="local processes (default: all cores)")
     _add_quiet(rep)
     return parser

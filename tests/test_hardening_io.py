@@ -5,6 +5,7 @@ an exit status is what is tested."""
 import json
 import math
 import os
+import re
 import socket
 import stat
 import subprocess
@@ -331,3 +332,49 @@ def test_compare_prints_its_table_first_and_the_rest_only_with_json(args, tmp_pa
                                  "bars_M_R_peak")]
         assert cells == ["" if v is None else f"{v:.10g}" for v in values]
     assert (tmp_path / "j.md").read_text().startswith(f"# Errors against {record['reference']}\n\n- case: ")
+
+
+# ------------------------------------------------------------------ 5. the help
+
+def _subparsers():
+    import argparse
+
+    from boomdeploy.cli import _parser
+
+    parser = _parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    return parser, sub.choices
+
+
+def _options():
+    """(command, action, required) for every argument of every subcommand but -h."""
+    import argparse
+
+    _, commands = _subparsers()
+    for name, sp in commands.items():
+        in_required_group = {id(a) for g in sp._mutually_exclusive_groups if g.required for a in g._group_actions}
+        for action in sp._actions:
+            if not isinstance(action, argparse._HelpAction):
+                yield name, action, action.required or id(action) in in_required_group or not action.option_strings
+
+
+def test_boomdeploy_help_says_what_the_tool_does_and_lists_the_commands():
+    code, out, err = cli("--help")
+    assert code == 0 and err == ""
+    _, commands = _subparsers()
+    first = out.split("\n\n")[1].replace("\n", " ")
+    assert first.startswith("Deploy flexible space booms") and "command line" not in first.lower()
+    assert all(name in first for name in commands)
+    assert set(commands) == {"run", "compare", "sweep", "simulate", "certify", "reproduce"}
+
+
+@pytest.mark.parametrize("command,dest", [(c, a.dest) for c, a, _ in _options()])
+def test_every_option_has_help_that_states_its_default(command, dest):
+    action, required = next((a, r) for c, a, r in _options() if c == command and a.dest == dest)
+    assert action.help and len(action.help) > 10, (command, action.option_strings)
+    if required:
+        return
+    assert re.search(r"\bdefault\b", action.help), (command, action.option_strings, action.help)
+    if action.default not in (None, False):
+        assert re.search(r"default:? " + re.escape(str(action.default)), action.help), \
+            (command, action.option_strings, action.default, action.help)
