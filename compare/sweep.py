@@ -372,8 +372,9 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
             # they inherit the engine's imports and loaded code (numba's compiled integrator, ~1.4 s a
             # cold process) instead of each loading them again, in every sweep
             record(_run_chunk(chunks[0][:1], cache))
-            chunks[0] = chunks[0][1:]
-            with owned_pool(workers) as own:    # Ctrl-C, a broken worker: ends now; stored points stay
-                for fut in as_completed([own.submit(_run_chunk, c, cache) for c in chunks if c]):
+            chunks = [c for c in [chunks[0][1:], *chunks[1:]] if c]
+            # no more processes than chunks: a pool forks all its workers at once (--workers 100000)
+            with owned_pool(min(workers, len(chunks))) as own:   # Ctrl-C, a broken worker: ends now
+                for fut in as_completed([own.submit(_run_chunk, c, cache) for c in chunks]):
                     record(fut.result())
     return SweepResult(rows=[done[key] for key in keys], computed=len(todo), cached=cached)

@@ -378,3 +378,22 @@ def test_every_option_has_help_that_states_its_default(command, dest):
     if action.default not in (None, False):
         assert re.search(r"default:? " + re.escape(str(action.default)), action.help), \
             (command, action.option_strings, action.default, action.help)
+
+
+# ------------------------------------------------------------------ 4. bad input of every command
+
+def test_a_pool_has_no_more_processes_than_chunks(monkeypatch):
+    """--workers 100000 forked 100000 processes (a pool starts all its workers at once)."""
+    from boomdeploy import Case
+    import importlib
+
+    from boomdeploy.compare import get_engine, sweep
+
+    sweep_module = importlib.import_module("boomdeploy.compare.sweep")
+    asked = []
+    real = sweep_module.start_pool
+    monkeypatch.setattr(sweep_module, "start_pool", lambda n: asked.append(n) or real(min(n, 2)))
+    cases = [Case(k) for k in (0.1, 0.2, 0.3, 0.4)]
+    result = sweep([get_engine("f4")], cases, workers=100000, progress=False)
+    assert asked == [3] and result.computed == 4       # the first point before the pool, 3 chunks of 1
+    assert [r["k"] for r in result.rows] == [0.1, 0.2, 0.3, 0.4]
