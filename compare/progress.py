@@ -14,10 +14,12 @@ which runs many sweeps, shows one labelled line per stage instead of one bar per
 says which stage runs, how many of its points are done of all, the time spent and the time left.
 
 The time left comes from the stage's own measured rate only: the time its latest quarter of
-computed points took (counted from its first computed point, whose wait holds the start-up;
-cached points cost nothing), up to now.  Counting up to now, not up to the last point, makes the
-estimate grow while a slow run takes longer than the rate says, instead of sticking until it ends.
-Until the stage has measured a rate (one point after its first) the line says "estimating".
+computed points took, up to now, counted in the sweep that runs (``expect``: its engines set the
+pace, cheap reduced or costly Exudyn runs) once it has measured one, else in the whole stage from
+its first computed point (whose wait holds the start-up; cached points cost nothing).  Counting
+up to now, not up to the last point, makes the estimate grow while a slow run takes longer than
+the rate says, instead of sticking until it ends.  Until the stage has measured a rate (one point
+after its first) the line says "estimating".
 
 On a terminal the line is redrawn in place; elsewhere (a log file, CI, a notebook) plain lines
 are written: one when a stage ends and at most one every ``interval`` seconds while it runs.  A
@@ -64,6 +66,7 @@ class Progress:
     _computed: int = field(default=0, init=False)
     _t0: float = field(default=0.0, init=False)
     _events: list = field(default_factory=list, init=False)   # (time, points computed) of each update
+    _sweep: list = field(default_factory=list, init=False)    # the same for the current sweep, from its start
     _shown: float = field(default=0.0, init=False)
     _lock: threading.RLock = field(default_factory=threading.RLock, init=False, repr=False)
     _stop: threading.Event | None = field(default=None, init=False, repr=False)
@@ -87,7 +90,7 @@ class Progress:
         self.finish()
         self._name, self._index, self._open, self._detail = name, self._index + 1, open_ended, ""
         self._total = self._done = self._computed = self._reserved = 0
-        self._events = []
+        self._events, self._sweep = [], []
         self._t0 = self._shown = self._now()
         self._show(final=False, force=True)
         self._start_ticker()
@@ -106,6 +109,8 @@ class Progress:
     def expect(self, total: int, cached: int = 0) -> None:
         """The current stage has ``total`` more points, ``cached`` of them already done; the
         reserved points are taken first."""
+        if total > cached:      # a sweep to compute: its pace is measured from now (after the stage's start-up)
+            self._sweep = [(self._now(), self._computed)] if self._computed else []
         taken = min(total, self._reserved)
         self._reserved -= taken
         self._total += total - taken
@@ -118,6 +123,7 @@ class Progress:
             self._done += n
             self._computed += n
             self._events.append((self._now(), self._computed))
+            self._sweep.append(self._events[-1])
         self._show(final=False, force=False)
 
     def tick(self) -> None:
@@ -128,7 +134,15 @@ class Progress:
         """The current stage's estimated time left for its known points, from its own measured
         rate (see the module's docstring); None while it has measured none (one point after its
         first)."""
-        ev, left = self._events, self._total - self._done
+        for events in (self._sweep, self._events):
+            per_point = self._per_point(events)
+            if per_point is not None:
+                return per_point * (self._total - self._done)
+        return None
+
+    def _per_point(self, ev) -> float | None:
+        """Seconds a point over the latest 1/WINDOW of the points of ``ev``, up to now; None if
+        ``ev`` measured no point after its first event."""
         if len(ev) < 2:
             return None
         t_end, n_end = ev[-1]
@@ -137,9 +151,9 @@ class Progress:
         while j > 0 and n_end - ev[j][1] < want:
             j -= 1
         t_start, n_start = ev[j]
-        if n_end == n_start:        # only empty updates since the first point
+        if n_end == n_start:        # only empty updates since the first
             return None
-        return (self._now() - t_start) / (n_end - n_start) * left
+        return (self._now() - t_start) / (n_end - n_start)
 
     def finish(self, stopped: bool = False) -> None:
         """End the current stage with its summary line (``stopped``: by an error or Ctrl-C)."""

@@ -380,3 +380,24 @@ def test_empty_updates_are_no_rate():
     clock.t = 50.0
     p.update(0)
     assert p.seconds_left() is None and p.line(False).endswith("estimating")
+
+
+def test_a_new_sweep_is_estimated_at_its_own_pace_once_measured():
+    """A stage of cheap runs, then a sweep of costly ones (the threshold map: f4, then Exudyn): from
+    the costly sweep's first point on, the estimate is its pace, not the stage's average; before
+    it, the stage's rate counted up to now (growing)."""
+    clock = Clock()
+    p = staged(clock, total=300)
+    p.update()
+    run_points(p, clock, 200, 0.05)             # cheap sweep
+    p.expect(100)                               # a costly one starts
+    before = p.seconds_left()
+    clock.t += 20.0                              # its first point takes 20 s
+    grown = p.seconds_left()
+    assert grown > before
+    p.update()
+    assert p.seconds_left() == pytest.approx(20.0 * (400 - 202))
+    run_points(p, clock, 4, 10.0)                # then 10 s a point: the latest quarter of the sweep is its last
+    assert p.seconds_left() == pytest.approx(10.0 * (400 - 206))
+    p.expect(5, cached=5)                        # all cached: no new pace
+    assert p.seconds_left() == pytest.approx(10.0 * (400 - 206))
