@@ -236,12 +236,16 @@ def _worker_wait(seconds) -> float:
 
 def _on_dask(address: str, chunks, cache: Cache | None, record, worker_wait: float) -> None:
     """The chunks on a Dask scheduler, each chunk's rows stored (its workers may not see the cache)
-    and recorded as it arrives.  A scheduler that cannot be reached within dask's connect time-out
-    (``distributed.comm.timeouts.connect``, 30 s by default) or that goes away is an OSError; one
-    with no worker for ``worker_wait`` seconds (warned at once) a TimeoutError."""
+    and recorded as it arrives.  A scheduler that cannot be reached, or stops answering, within
+    dask's connect time-out (``distributed.comm.timeouts.connect``, 30 s by default) or that goes
+    away is an OSError; one with no worker for ``worker_wait`` seconds (warned at once) a TimeoutError."""
     from distributed import Client, wait
 
+    import dask
+    from dask.utils import parse_timedelta
+
     kept = f"in the cache {cache.folder}" if cache is not None else "lost: no cache"
+    answer = parse_timedelta(dask.config.get("distributed.comm.timeouts.connect"), default="seconds")
     try:
         client = Client(address)
     except OSError as err:
@@ -255,7 +259,9 @@ def _on_dask(address: str, chunks, cache: Cache | None, record, worker_wait: flo
 
         while pending:
             try:
-                workers = len(client.nthreads()) if client.status == "running" else None
+                workers = len(client.nthreads(callback_timeout=answer)) if client.status == "running" else None
+            except TimeoutError:            # the scheduler's process stopped or stuck, its connection open
+                raise OSError(stopped(f"the Dask scheduler {address} did not answer for {answer:g} s")) from None
             except OSError:
                 workers = None
             if workers is None:

@@ -186,11 +186,11 @@ def cluster(monkeypatch):
         yield cl
 
 
-def dask_sweep(tmp_path, scheduler, values="0.1,0.2", models="f4"):
+def dask_sweep(tmp_path, scheduler, values="0.1,0.2", models="f4", **env):
     return subprocess.Popen(
         [sys.executable, "-m", "boomdeploy", "sweep", "--models", models, "--values", values, "--cache",
          str(tmp_path / "c"), "--out", str(tmp_path / "s.csv"), "-q", "--scheduler", scheduler],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=TESTS, env={**os.environ, **DASK_ENV})
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=TESTS, env={**os.environ, **DASK_ENV, **env})
 
 
 @pytest.mark.parametrize("address", [
@@ -397,3 +397,34 @@ def test_a_pool_has_no_more_processes_than_chunks(monkeypatch):
     result = sweep([get_engine("f4")], cases, workers=100000, progress=False)
     assert asked == [3] and result.computed == 4       # the first point before the pool, 3 chunks of 1
     assert [r["k"] for r in result.rows] == [0.1, 0.2, 0.3, 0.4]
+
+
+def test_a_scheduler_that_stops_answering_stops_the_sweep_in_one_line(tmp_path):
+    """A `dask scheduler` process stopped (SIGSTOP) keeps its connection open and answers nothing:
+    the sweep's next look at its workers waits for dask's connect time-out, not for ever."""
+    import signal
+    import time
+
+    pytest.importorskip("distributed")
+    file = tmp_path / "scheduler.json"
+    scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                  "--port", "0", "--no-dashboard", "--scheduler-file", str(file)],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        t0 = time.monotonic()
+        while not file.exists() or not file.read_text():
+            assert time.monotonic() - t0 < TIMEOUT and scheduler.poll() is None, "the scheduler did not start"
+            time.sleep(0.1)
+        address = json.loads(file.read_text())["address"]
+        p = dask_sweep(tmp_path, address, DASK_BOOMDEPLOY__WORKER_WAIT="600")   # it stops for the silence
+        assert "no worker is connected" in p.stderr.readline()    # the sweep is looking: stop the scheduler
+        scheduler.send_signal(signal.SIGSTOP)
+        stdout, err = p.communicate(timeout=TIMEOUT)
+    finally:
+        scheduler.kill()
+        scheduler.send_signal(signal.SIGCONT)
+        scheduler.wait()
+    assert p.returncode == 1 and stdout == "", err
+    assert err.splitlines()[-1] == (f"boomdeploy: error: the Dask scheduler {address} did not answer for 3 s: stopped; "
+                                    f"the 0 points computed before are in the cache {tmp_path / 'c'}"), err
+
