@@ -17,6 +17,7 @@ import warnings
 from contextlib import contextmanager
 
 from .case import Case, ParameterError, check_tau_max, positive
+from .cost import check_count
 
 
 def _number(text: str) -> float:
@@ -25,6 +26,17 @@ def _number(text: str) -> float:
         return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+
+
+def _workers(text: str) -> int:
+    """argparse type of --workers: a whole number from 1 to what the machine's memory holds."""
+    from .cost import check_workers
+
+    try:
+        return check_workers("--workers", int(text))
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--workers ") if isinstance(exc, ParameterError)
+                                         else f"must be a whole number >= 1, got {text!r}") from None
 
 
 def _modes(text: str) -> int:
@@ -133,7 +145,7 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--no-cache", action="store_true",
                     help="compute every point again, the results still going to the cache (default: points "
                          "in the cache are read, not computed)")
-    sw.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    sw.add_argument("--workers", type=_workers, help="local processes (default: all cores)")
     sw.add_argument("--scheduler", metavar="ADDR", help="run on this Dask distributed scheduler, "
                     "[tcp://]host:port, instead of local processes (default: none)")
     _add_quiet(sw)
@@ -161,7 +173,7 @@ def _parser() -> argparse.ArgumentParser:
                       "a plug-in name or package.module:callable[:opt=val...]")
     cert.add_argument("--out", default="certification", help="report folder (default certification/)")
     cert.add_argument("--cases", help="comma-separated reference case names (default: all)")
-    cert.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    cert.add_argument("--workers", type=_workers, help="local processes (default: all cores)")
     cert.add_argument("--convergence", type=int, metavar="N", help="reference cases rerun on the engine's "
                       "refined discretisation (default 3; 0: none)")
     cert.add_argument("--no-plots", action="store_true", help="no history plots (default: plots in DIR/figures/)")
@@ -172,7 +184,7 @@ def _parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", default="out", help="output folder (default out/); its cache/ makes reruns cheap")
     rep.add_argument("--quick", action="store_true", help="coarse grids and meshes, minutes -> seconds "
                      "(default: the full grids)")
-    rep.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    rep.add_argument("--workers", type=_workers, help="local processes (default: all cores)")
     _add_quiet(rep)
     return parser
 
@@ -408,6 +420,7 @@ def _grid(args) -> list[float]:
         n = int(n)
         if n < 1:
             raise ParameterError(f"the number of values must be >= 1, got {n}")
+        check_count(flag, n, args.allow_expensive)     # before a grid of 1e8 values is made
         if args.logspace and (a <= 0 or b <= 0):
             raise ParameterError("--logspace needs START and STOP > 0")
         vals = list(np.geomspace(a, b, n) if args.logspace else np.linspace(a, b, n))
@@ -429,8 +442,6 @@ def _sweep(args) -> int:
         raise ParameterError("argument --k: required unless --param k")
     if args.scheduler is not None and args.workers is not None:
         raise ParameterError("--workers: a Dask --scheduler runs on its own workers; give one of the two")
-    if args.workers is not None and args.workers < 1:
-        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
     if args.scheduler is not None:
         from .compare.sweep import check_scheduler
 
@@ -481,8 +492,6 @@ def _certify(args) -> int:
     from .compare.certify import certify
     from .compare.certify_report import write_report
 
-    if args.workers is not None and args.workers < 1:
-        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
     try:
         engine = get_engine(args.engine)
     except ParameterError as exc:
@@ -505,8 +514,6 @@ def _certify(args) -> int:
 
 
 def _reproduce(args) -> int:
-    if args.workers is not None and args.workers < 1:
-        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
     from .compare import manifest
     from .compare.files import check_folder
 
@@ -546,7 +553,10 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
 
 def main(argv=None) -> int:
     parser = _parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as done:        # --help, or a bad argument (already said, in one line): its status
+        return done.code
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _one_line_warning

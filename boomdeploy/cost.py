@@ -12,6 +12,7 @@ which prints each estimate beside the measured time.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 from .case import ParameterError
@@ -28,6 +29,47 @@ docs/reproduce.md) and below a million points of any engine (~2 ms each at least
 POINT_OVERHEAD = 2e-3
 """CPU seconds a point costs besides its solve: the schema check, the summary, the cache entry
 (bench/bench_cost.py: 1.2-2.3 ms a reduced-level point in a sweep)."""
+
+
+MAX_POINTS = 1_000_000
+"""The most points one command takes, even with allow_expensive: a sweep keeps every row (1-2 KB
+with its summary, compare/cache.py) in memory and writes them to one table, ~2 GB at this count."""
+
+WORKER_MEMORY = 150 * 2**20
+"""Bytes a pool worker holds once its engines are loaded (~150 MB each, docs/reliability.md row 13)."""
+
+
+def check_count(name: str, n: int, allow_expensive: bool = False) -> int:
+    """A command's number of points: at most MAX_POINTS, and, unless ``allow_expensive``, not so many
+    that their overhead alone (POINT_OVERHEAD each) passes COMMAND_BUDGET; checked before the points
+    are made (--logspace 1 2 1e8 ran on for minutes building them)."""
+    if n > MAX_POINTS:
+        raise ParameterError(f"{name}: {n} points, more than the {MAX_POINTS} a command takes (every row is "
+                             "kept in memory and in one table): split the work")
+    if not check_allow(allow_expensive) and n * POINT_OVERHEAD > COMMAND_BUDGET:
+        raise ParameterError(f"{name}: {n} points cost at least {_duration(n * POINT_OVERHEAD)} of CPU in their "
+                             f"overhead alone, more than the {_duration(COMMAND_BUDGET)} a command may take without "
+                             "allow_expensive=True (CLI: --allow-expensive)")
+    return n
+
+
+def max_workers() -> int:
+    """The most pool processes this machine's memory holds (WORKER_MEMORY each), at least 1."""
+    try:
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):   # not POSIX: no bound known but the cores'
+        return 64 * (os.cpu_count() or 1)
+    return max(1, memory // WORKER_MEMORY)
+
+
+def check_workers(name: str, workers) -> int:
+    """A number of local processes: a whole number from 1 to max_workers()."""
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ParameterError(f"{name} must be a whole number >= 1, got {workers!r}")
+    if workers > max_workers():
+        raise ParameterError(f"{name} must be at most {max_workers()} (this machine's memory at ~150 MB a "
+                             f"process), got {workers}")
+    return workers
 
 
 @dataclass(frozen=True)

@@ -45,6 +45,7 @@ from dataclasses import dataclass
 
 from ..case import Case, ParameterError
 from ..result import QUANTITIES, Deployment, Status
+from ..cost import check_workers
 from .engines import check_points, safe_run
 from .match import PairErrors, pair_errors, to_frame
 from .plugins import describe
@@ -305,9 +306,7 @@ def certify(engine, *, reference=None, cases: list[str] | None = None, workers: 
         refs = tuple(known[c] for c in cases)
     if not refs:
         raise ParameterError("no reference cases to certify on")
-    workers = (os.cpu_count() or 1) if workers is None else int(workers)
-    if workers < 1:
-        raise ParameterError(f"workers must be >= 1, got {workers}")
+    workers = (os.cpu_count() or 1) if workers is None else check_workers("workers", workers)
     if convergence is not None and (isinstance(convergence, bool) or not isinstance(convergence, int) or convergence < 0):
         raise ParameterError(f"convergence (reference cases rerun refined) must be a whole number >= 0, got {convergence!r}")
     tasks = [(with_post_lock(engine, r.post_lock_periods), r.case) for r in refs]

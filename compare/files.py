@@ -40,6 +40,8 @@ def atomic_write(path: Path, text: str | bytes) -> None:
 
 def check_folder(name: str, folder) -> Path:
     """A folder that exists or can be made, and takes a file: refused now, not after the work."""
+    if not str(folder).strip():          # Path("") is the working folder: a slip, not a choice
+        raise ParameterError(f"{name} is empty: give a folder")
     path = Path(folder)
     if path.exists() and not path.is_dir():
         raise ParameterError(f"{name} {str(path)!r} is an existing file, not a folder")

@@ -37,6 +37,7 @@ from ..reduced.levels import MEMO as LEVELS5    # the memo's approximation level
 from .engines import ExudynEngine, ReducedEngine, safe_run
 from .files import atomic_write, write_table
 from .progress import Progress
+from ..cost import check_workers
 from .sweep import Point, _kill_workers, start_pool, sweep
 from . import figures, manifest, reference
 
@@ -546,6 +547,8 @@ def reproduce(out: str | Path, plan: Plan = FULL, *, workers: int | None = None,
     unchanged (compare/manifest.py), nothing is recomputed or rewritten."""
     from .claims import claims, errata_consequences, one_mode_vs_full
 
+    if workers is not None:
+        check_workers("workers", workers)
     done = manifest.fresh(out, plan_name(plan))
     if done is not None:
         return done

@@ -38,7 +38,7 @@ from dataclasses import dataclass
 from ..case import Case, ParameterError
 from ..result import QUANTITIES
 from .cache import Cache
-from ..cost import check_allow, check_sample
+from ..cost import check_allow, check_count, check_sample, check_workers
 from .engines import Engine, check_points, point_costs, safe_run
 from .progress import Progress, counting
 from .plugins import engine_version
@@ -333,15 +333,14 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
     sweep alone, False for none.  Before the first point: each engine's optional ``check(case)``,
     the cost guard over the points still to compute (boomdeploy.cost; ``allow_expensive`` lifts
     its budgets) and the cache folder's writability, so a sweep that cannot finish does not start."""
+    check_count("the sweep", len(engines) * len(cases), allow_expensive)
     points = [Point(e, c) for c in cases for e in engines]
     # a command far over the budget is refused from a sample before a million keys are hashed
     check_sample([(p.engine, p.case) for p in points], point_costs, allow_expensive=allow_expensive,
                  command="the sweep")
     keys = [p.key for p in points]                 # a hash each: computed once
     unique = dict(zip(keys, points))
-    workers = (os.cpu_count() or 1) if workers is None else int(workers)
-    if workers < 1:
-        raise ParameterError(f"workers must be >= 1, got {workers}")
+    workers = (os.cpu_count() or 1) if workers is None else check_workers("workers", workers)
     check_allow(allow_expensive)
     if scheduler is not None:
         check_scheduler("scheduler", scheduler)

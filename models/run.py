@@ -853,8 +853,8 @@ def _lock_fields(model: A.Model, run: Run) -> dict:
 
 def check_run(*, dtau, tau_max, post_lock_periods, spectral_radius, wall_limit=WALL_LIMIT) -> None:
     """Validate the run options; the message names the parameter."""
-    positive("dtau", dtau)
-    if dtau >= check_tau_max("tau_max", tau_max):
+    check_tau_max("tau_max", tau_max)
+    if positive("dtau", dtau) >= tau_max:
         raise ParameterError(f"dtau must be < tau_max = {tau_max:g}, got {dtau:g}")
     if post_lock_periods is not None:
         check_periods("post_lock_periods", post_lock_periods)

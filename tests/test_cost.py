@@ -112,7 +112,13 @@ def _cli(*args):
     (["sweep", "--models", "f4,rigid,f4", "--values", "1", "--out", "x.csv"], "--models: 'f4' given more than once"),
     (["compare", "--k", "1", "--models", "linear,,f4"], "--models: an empty item"),
     (["certify", "f4", "--cases", "x,y,x"], "--cases: 'x' given more than once"),
-    (["sweep", "--models", "rigid", "--linspace", "0.5", "2", "2000000", "--out", "x.csv"], "a command may take"),
+    (["sweep", "--models", "rigid", "--linspace", "0.5", "2", "950000", "--out", "x.csv"], "a command may take"),
+    (["sweep", "--logspace", "1", "2", "100000000", "--allow-expensive", "--out", "x.csv"], "split the work"),
+    (["sweep", "--models", "", "--values", "1", "--out", "x.csv"], "--models: an empty item"),
+    (["sweep", "--values", "1", "--cache", "", "--out", "x.csv"], "--cache is empty"),
+    (["run", "--model", "exudyn", "--k", "1", "--tau-max", "-1"], "argument --tau-max: tau_max must be > 0"),
+    (["certify", "f4", "--workers", "1000000"], "argument --workers: must be at most"),
+    (["reproduce", "--workers", "0"], "argument --workers: must be a whole number >= 1"),
 ])
 def test_the_cli_refuses_by_name_before_anything_runs(args, says, tmp_path):
     p = subprocess.run([sys.executable, "-m", "boomdeploy", *args], capture_output=True, text=True, timeout=120,

@@ -383,9 +383,12 @@ def test_every_option_has_help_that_states_its_default(command, dest):
 # ------------------------------------------------------------------ 4. bad input of every command
 
 def test_a_pool_has_no_more_processes_than_chunks(monkeypatch):
-    """--workers 100000 forked 100000 processes (a pool starts all its workers at once)."""
+    """--workers 100000 forked 100000 processes (a pool starts all its workers at once); now such a
+    number is refused (tests/test_cost.py), and the most the machine takes still forks one a chunk."""
     from boomdeploy import Case
     import importlib
+
+    from boomdeploy.cost import max_workers
 
     from boomdeploy.compare import get_engine, sweep
 
@@ -394,7 +397,7 @@ def test_a_pool_has_no_more_processes_than_chunks(monkeypatch):
     real = sweep_module.start_pool
     monkeypatch.setattr(sweep_module, "start_pool", lambda n: asked.append(n) or real(min(n, 2)))
     cases = [Case(k) for k in (0.1, 0.2, 0.3, 0.4)]
-    result = sweep([get_engine("f4")], cases, workers=100000, progress=False)
+    result = sweep([get_engine("f4")], cases, workers=max_workers(), progress=False)
     assert asked == [3] and result.computed == 4       # the first point before the pool, 3 chunks of 1
     assert [r["k"] for r in result.rows] == [0.1, 0.2, 0.3, 0.4]
 
