@@ -20,10 +20,14 @@ file holds) over the names listed in ``NAMES`` plus their variables, e.g.
 """
 from __future__ import annotations
 
+import ast
 import inspect
 import math
 import numbers
+import signal
+import threading
 import tomllib
+from contextlib import contextmanager
 from dataclasses import MISSING, dataclass, field, fields
 from typing import Callable, Union
 
@@ -43,13 +47,154 @@ class LawFailure(ParameterError):
     only running it finds (the CLI names the scenario file before it)."""
 
 
+LAW_TIME_LIMIT = 5.0
+"""s: the default ``solver.law_time_limit``, the longest one evaluation of a law may take.  The
+slowest law of the tests (a Python law reading the BoomState) takes ~20 us; 5 s is 1e5 times more,
+and a run makes ~10 evaluations a step."""
+
+
+LAW_TIME_LIMIT_MAX = 1e6
+"""s: the largest law_time_limit (11 days; signal.setitimer's seconds must fit its timeval)."""
+
+
+class _Overtime(BaseException):
+    """Raised by SIGALRM inside a law that ran past the time limit (a BaseException: a law's own
+    ``except Exception`` does not swallow it)."""
+
+
+class _LawClock:
+    """The state of law evaluation in the main thread: the time limit in force (None: none,
+    ``law_time_limit``), whether a law is being evaluated now (where run.Sigint raises
+    KeyboardInterrupt at once), and whether a Ctrl-C is pending (the next law raises it at once)."""
+
+    limit: float | None = None
+    busy: bool = False
+    interrupted: bool = False
+
+
+_CLOCK = _LawClock()
+
+
+def evaluating() -> bool:
+    """Whether a law is being evaluated now (in this process's main thread)."""
+    return _CLOCK.busy
+
+
+def interrupt(pending: bool) -> None:
+    """Mark a Ctrl-C as pending (run.Sigint, while Exudyn runs), so that every law evaluated until
+    it is cleared raises KeyboardInterrupt at once instead of running."""
+    _CLOCK.interrupted = pending
+
+
+def _alarm(signum, frame):
+    if _CLOCK.busy:
+        raise _Overtime
+
+
+@contextmanager
+def law_time_limit(limit: float):
+    """Within it, each law evaluation that takes longer than ``limit`` seconds is a LawFailure
+    naming it: SIGALRM (signal.setitimer) interrupts the law where it runs Python code.  Only in
+    the main thread and where nobody else uses SIGALRM (elsewhere there is no limit)."""
+    mine = signal.getsignal(signal.SIGALRM) is _alarm
+    if threading.current_thread() is not threading.main_thread() or not (
+            mine or (signal.getsignal(signal.SIGALRM) == signal.SIG_DFL and signal.getitimer(signal.ITIMER_REAL)[0] == 0)):
+        yield
+        return
+    before, previous = signal.signal(signal.SIGALRM, _alarm), _CLOCK.limit
+    _CLOCK.limit = limit
+    try:
+        yield
+    finally:
+        _CLOCK.limit = previous
+        signal.signal(signal.SIGALRM, before)
+
+
+def _pow(a, b):
+    """a ** b of an expression, in floating point: an integer power such as 10**10**10 would run
+    for hours inside one C call that no signal interrupts; a float one overflows at once (inf,
+    refused as not finite).  (-8) ** (1/3) stays Python's complex number, refused as such."""
+    try:
+        return float(a) ** float(b)
+    except OverflowError:
+        return math.copysign(math.inf, float(a)) if float(b) % 2 == 1 else math.inf
+    except ZeroDivisionError:   # 0.0 ** -1: a pole, not a number
+        return math.inf
+
+
+_OPERATORS = (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.FloorDiv, ast.Mod, ast.Pow, ast.UAdd, ast.USub, ast.Not,
+              ast.And, ast.Or, ast.Eq, ast.NotEq, ast.Lt, ast.LtE, ast.Gt, ast.GtE)
+_NODES = (ast.Expression, ast.BinOp, ast.UnaryOp, ast.BoolOp, ast.Compare, ast.IfExp, ast.Call, ast.Name, ast.Load,
+          ast.Constant) + _OPERATORS
+"""What an expression is made of: arithmetic, comparisons, conditionals, calls of NAMES, numbers.
+No attributes, subscripts, containers, comprehensions, strings or bit operations: none is a
+formula of floats, and each is a way to build huge objects or reach beyond NAMES."""
+
+
+class _Floats(ast.NodeTransformer):
+    """Every number a float and every power float's (``_pow``), so that each operation of an
+    expression takes a bounded time: no Python integer grows but linearly with the text."""
+
+    def visit_Constant(self, node):
+        return ast.copy_location(ast.Constant(float(node.value)), node)
+
+    def visit_BinOp(self, node):
+        self.generic_visit(node)
+        if isinstance(node.op, ast.Pow):
+            return ast.copy_location(ast.Call(ast.Name("_pow", ast.Load()), [node.left, node.right], []), node)
+        return node
+
+
+def _shown(source: str) -> str:
+    """An expression's text in a message: its repr, cut to 120 characters."""
+    text = repr(source)
+    return text if len(text) <= 120 else f"{text[:100]}...' ({len(source)} characters)"
+
+
+def _compile(source: str, variables, where: str):
+    """The code of expression ``source``, checked (``_NODES``, NAMES and ``variables`` only) and
+    made float (``_Floats``); a ParameterError naming ``where`` for anything else."""
+    try:
+        tree = ast.parse(source, where, "eval")
+    except SyntaxError as err:
+        raise ParameterError(f"{where}: not an expression: {_shown(source)} ({err.msg})") from None
+    except (RecursionError, MemoryError):   # nested too deep for the parser
+        raise ParameterError(f"{where}: the expression is nested too deeply ({len(source)} characters)") from None
+    names = set()
+    for node in ast.walk(tree):    # iterative: no recursion limit
+        if not isinstance(node, _NODES):
+            raise ParameterError(f"{where}: {type(node).__name__} is not allowed in an expression ({_shown(source)}): "
+                                 "numbers, + - * / // % **, comparisons, and/or/not, x if c else y, and calls "
+                                 "of math's functions only")
+        if isinstance(node, ast.Constant) and (isinstance(node.value, complex) or
+                                               not isinstance(node.value, (int, float))):
+            raise ParameterError(f"{where}: {node.value!r} is not a real number, in {_shown(source)}")
+        if isinstance(node, ast.Constant) and isinstance(node.value, int) and abs(node.value) > 2**1023:
+            raise ParameterError(f"{where}: {node.value:.6g} is beyond a float's range, in {_shown(source)}")
+        if isinstance(node, ast.Call) and (not isinstance(node.func, ast.Name) or node.func.id not in NAMES
+                                           or node.keywords):
+            raise ParameterError(f"{where}: only math's functions may be called, by name, without keywords, "
+                                 f"in {_shown(source)}")
+        if isinstance(node, ast.Name):
+            names.add(node.id)
+    unknown = names - set(NAMES) - set(variables)
+    if unknown:
+        raise ParameterError(f"{where}: unknown name(s) {sorted(unknown)} in {_shown(source)}; "
+                             f"allowed: {', '.join(variables)} and math's functions")
+    try:
+        return compile(ast.fix_missing_locations(_Floats().visit(tree)), where, "eval"), frozenset(names)
+    except (RecursionError, MemoryError):
+        raise ParameterError(f"{where}: the expression is nested too deeply ({len(source)} characters)") from None
+
+
 @dataclass(frozen=True)
 class Expression:
     """A formula over ``variables`` (an expression string, or a Python callable taking them in order).
 
-    The string is compiled once; ``__call__`` evaluates it and returns a real float, or raises
-    LawFailure naming ``where`` (e.g. ``boom[1].drive.law``) and the values it was called with:
-    a law that turns complex or raises says which law it was."""
+    The string is compiled once, in floating point (``_compile``); ``__call__`` evaluates it and
+    returns a finite real float, or raises LawFailure naming ``where`` (e.g. ``boom[1].drive.law``),
+    the values it was called with and what went wrong: a law that turns complex, is not finite,
+    raises, or runs past the time limit in force (``law_time_limit``) says which law it was."""
 
     source: Union[str, Callable]
     variables: tuple
@@ -57,49 +202,66 @@ class Expression:
 
     def __post_init__(self):
         if callable(self.source):
-            code = None
+            code, names = None, frozenset(self.variables)
         elif isinstance(self.source, str):
-            try:
-                code = compile(self.source, self.where, "eval")
-            except SyntaxError as err:
-                raise ParameterError(f"{self.where}: not an expression: {self.source!r} ({err.msg})") from None
-            unknown = set(code.co_names) - set(NAMES) - set(self.variables)
-            if unknown:
-                raise ParameterError(f"{self.where}: unknown name(s) {sorted(unknown)} in {self.source!r}; "
-                                     f"allowed: {', '.join(self.variables)} and math's functions")
+            code, names = _compile(self.source, self.variables, self.where)
         else:
             raise ParameterError(f"{self.where} must be an expression string or a function, got {self.source!r}")
         object.__setattr__(self, "_code", code)
+        object.__setattr__(self, "_names", names)
 
     def __call__(self, *values) -> float:
+        if _CLOCK.interrupted:
+            raise KeyboardInterrupt
+        outer, limit = _CLOCK.busy, _CLOCK.limit
+        armed = limit is not None and not outer
         try:
+            _CLOCK.busy = True
+            if armed:
+                signal.setitimer(signal.ITIMER_REAL, limit)
             if self._code is None:
                 out = self.source(*values)
             else:
-                out = eval(self._code, {"__builtins__": {}, **NAMES}, dict(zip(self.variables, values)))
+                out = eval(self._code, {"__builtins__": {}, "_pow": _pow, **NAMES}, dict(zip(self.variables, values)))
             if isinstance(out, (str, bytes)):   # float("1") would take text for a number
                 raise TypeError(f"it returned text, {out!r}, not a number")
             x = float(out)
+        except _Overtime:
+            raise LawFailure(f"{self.where} = {self.describe()} took longer than solver.law_time_limit = {limit:g} s "
+                             f"(one evaluation) at {self._at(values)}{self._when(values)}") from None
         except Exception as err:   # a law's own failure: name the law and where it was evaluated
-            at = self._at(values)
-            raise LawFailure(f"{self.where} = {self.describe()} failed at {at}: "
-                             f"{type(err).__name__}: {err}") from None
+            raise LawFailure(f"{self.where} = {self.describe()} failed at {self._at(values)}: "
+                             f"{type(err).__name__}: {err}{self._when(values)}") from None
+        finally:
+            _CLOCK.busy = outer
+            if armed:
+                signal.setitimer(signal.ITIMER_REAL, 0)
         if not math.isfinite(x):
-            raise LawFailure(f"{self.where} = {self.describe()} is {x} at {self._at(values)}")
+            raise LawFailure(f"{self.where} = {self.describe()} is {x} at {self._at(values)}{self._when(values)}")
         return x
 
+    def _read(self, values) -> list:
+        """(name, value) of what the formula read (a string reads only its names: a state it does
+        not use is not computed, so it is not shown); t for a formula that reads nothing."""
+        read = [(n, v) for n, v in zip(self.variables, values) if self.uses(n)]
+        return read or [(n, v) for n, v in zip(self.variables, values) if n == "t"]
+
     def _at(self, values) -> str:
-        """The values the formula read (a string reads only its names: a state it does not use is
-        not computed, so it is not shown), -0 as 0."""
+        """The values the formula read, -0 as 0."""
         return ", ".join(f"{n} = {v + 0.0:.6g}" if isinstance(v, (int, float)) else f"{n} = {v!r}"
-                         for n, v in zip(self.variables, values) if self.uses(n))
+                         for n, v in self._read(values)) or "its start"
+
+    def _when(self, values) -> str:
+        """The time of the evaluation, for a formula that does not read t (``_at`` shows it otherwise)."""
+        t = dict(zip(self.variables, values)).get("t")
+        return "" if t is None or "t" in dict(self._read(values)) else f" (at t = {t + 0.0:.6g})"
 
     def uses(self, name: str) -> bool:
         """Whether the formula reads variable ``name`` (a function: whether it takes it)."""
-        return name in self.variables and (self._code is None or name in self._code.co_names)
+        return name in self.variables and name in self._names
 
     def describe(self) -> str:
-        return repr(self.source) if isinstance(self.source, str) else getattr(self.source, "__name__", "function")
+        return _shown(self.source) if isinstance(self.source, str) else getattr(self.source, "__name__", "function")
 
 
 def _expression(obj, name, variables, where):
@@ -593,6 +755,7 @@ class Solver:
     dt: float | None = None
     spectral_radius: float = 0.8
     method: str = "generalized-alpha"
+    law_time_limit: float = LAW_TIME_LIMIT
 
     def check(self, where="solver"):
         if self.dt is not None:
@@ -603,6 +766,10 @@ class Solver:
         object.__setattr__(self, "spectral_radius", rho)
         if self.method not in METHODS:
             raise ParameterError(f"{where}.method must be one of {', '.join(METHODS)}, got {self.method!r}")
+        limit = positive(f"{where}.law_time_limit", self.law_time_limit)
+        if limit > LAW_TIME_LIMIT_MAX:
+            raise ParameterError(f"{where}.law_time_limit must be <= {LAW_TIME_LIMIT_MAX:g} s, got {limit:g}")
+        object.__setattr__(self, "law_time_limit", limit)
 
     @property
     def explicit(self) -> bool:
@@ -628,9 +795,13 @@ class Scenario:
     def __post_init__(self):
         if not isinstance(self.name, str):
             raise ParameterError(f"name must be a string, got {self.name!r}")
+        if not isinstance(self.solver, Solver):
+            raise ParameterError(f"solver must be a Solver, got {self.solver!r}")
+        self.solver.check()
         if type(self.hub) not in HUBS.values():
             raise ParameterError(f"hub must be one of {', '.join(c.__name__ for c in HUBS.values())}, got {self.hub!r}")
-        self.hub.check()
+        with law_time_limit(self.solver.law_time_limit):   # a prescribed hub's functions are evaluated at t = 0
+            self.hub.check()
         booms = tuple(self.booms) if isinstance(self.booms, (list, tuple)) else None
         if not booms:
             raise ParameterError(f"booms must be a non-empty list of Boom, got {self.booms!r}")
@@ -645,9 +816,6 @@ class Scenario:
         if not isinstance(self.scales, Scales):
             raise ParameterError(f"scales must be a Scales, got {self.scales!r}")
         self.scales.check()
-        if not isinstance(self.solver, Solver):
-            raise ParameterError(f"solver must be a Solver, got {self.solver!r}")
-        self.solver.check()
         if self.solver.explicit:
             if not isinstance(self.hub, (FixedHub, FreeHub)):
                 raise ParameterError(f"solver.method = 'verlet' solves no constraints: the hub must be fixed or free, "
@@ -718,6 +886,9 @@ def loads(text: str, source: str | None = None) -> Scenario:
         return from_dict(tomllib.loads(text))
     except tomllib.TOMLDecodeError as err:
         raise ParameterError(f"{where}not a TOML file: {err}") from None
+    except RecursionError:   # tomllib parses arrays and inline tables recursively
+        raise ParameterError(f"{where}not a scenario file: its arrays or inline tables are nested too deeply "
+                             f"for the TOML reader") from None
     except ParameterError as err:
         raise ParameterError(f"{where}{err}") from None
 

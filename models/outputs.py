@@ -259,18 +259,19 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
     R.positive("wall_limit", wall_limit)
     at = check_request(sc, shapes_at, allow_expensive)
     start = time.perf_counter()
-    model = A.assemble(sc)
-    states = []
-    failure, reason = None, ""
-    try:
-        run = R.run_stages(model, deadline=start + wall_limit, states=states, on_step=on_step)
-    except RunFailure as err:
-        run, failure, reason = err.partial, err.failure, err.reason
-    locked_at = {b.index: 0 for b in model.booms if b.boom.clamped}
-    for x in run.lockups:
-        locked_at[x.boom] = next(k for k, st in enumerate(run.stages) if x.boom in st.locked) \
-            if any(x.boom in st.locked for st in run.stages) else len(run.stages)
-    t, stage, series = histories(model, states, locked_at)
+    with S.law_time_limit(sc.solver.law_time_limit):   # every law evaluation of the run, linearisations too
+        model = A.assemble(sc)
+        states = []
+        failure, reason = None, ""
+        try:
+            run = R.run_stages(model, deadline=start + wall_limit, states=states, on_step=on_step)
+        except RunFailure as err:
+            run, failure, reason = err.partial, err.failure, err.reason
+        locked_at = {b.index: 0 for b in model.booms if b.boom.clamped}
+        for x in run.lockups:
+            locked_at[x.boom] = next(k for k, st in enumerate(run.stages) if x.boom in st.locked) \
+                if any(x.boom in st.locked for st in run.stages) else len(run.stages)
+        t, stage, series = histories(model, states, locked_at)
     _latch_moments(model, run, t, stage, series)
     if failure is not None:
         status = Status.FAILED

@@ -134,15 +134,18 @@ def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
 
 
 class Sigint:
-    """Ctrl-C during Exudyn solves, counted instead of raised.
+    """Ctrl-C during Exudyn's solves and linearisations, counted instead of raised.
 
     Exudyn catches every exception raised in a Python user function (the post-step function, a
-    spring law) and turns it into a failed solve: a KeyboardInterrupt would become a FAILED
-    result with its traceback as reason.  So, while ``deferred()`` is active and Python's own
-    SIGINT handler is in place (the main thread), the first Ctrl-C only counts; the post-step
-    function (StepWatch) stops the solve at the end of the step and ``_solve`` raises
-    KeyboardInterrupt once Exudyn returns.  A second one raises at once.  Elsewhere (a pool worker
-    that ignores SIGINT, a thread, a custom handler) the handler is left alone."""
+    spring law) and turns it into a failed solve or a ModelError with its traceback: a
+    KeyboardInterrupt would become a FAILED result, or exit 1 with Exudyn's dump.  So, while
+    ``deferred()`` is active and Python's own SIGINT handler is in place (the main thread), the
+    first Ctrl-C only counts and marks the interrupt pending for the laws (scenario.interrupt);
+    the post-step function (StepWatch) stops the solve at the end of the step, and a law being
+    evaluated (a slow one, sleeping, say) or called later raises KeyboardInterrupt at once, which
+    ends Exudyn's call; ``call`` raises KeyboardInterrupt once Exudyn returns.  A second Ctrl-C
+    raises at once.  Elsewhere (a pool worker that ignores SIGINT, a thread, a custom handler)
+    the handler is left alone."""
 
     def __init__(self):
         self.count = 0
@@ -156,7 +159,8 @@ class Sigint:
 
         def handler(signum, frame):
             self.count += 1
-            if self.count > 1:
+            S.interrupt(True)
+            if self.count > 1 or S.evaluating():
                 raise KeyboardInterrupt
 
         previous = signal.signal(signal.SIGINT, handler)
@@ -164,6 +168,24 @@ class Sigint:
             yield
         finally:
             signal.signal(signal.SIGINT, previous)
+            S.interrupt(False)
+
+    def call(self, model: A.Model, f, *args, **kwargs):
+        """Exudyn's ``f(*args, **kwargs)`` (a solve, a linearisation) with Ctrl-C deferred: its
+        result, or KeyboardInterrupt once it returns or raises after a Ctrl-C, or the error of a
+        law that failed inside it (ParameterError naming the law) instead of Exudyn's wrapped one."""
+        with self.deferred():
+            try:
+                out = f(*args, **kwargs)
+            except Exception:
+                if self.count:
+                    raise KeyboardInterrupt from None
+                if model.law_error() is not None:
+                    raise model.law_error() from None
+                raise
+        if self.count:
+            raise KeyboardInterrupt
+        return out
 
 
 @contextmanager
@@ -191,17 +213,13 @@ def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
     sigint = Sigint() if sigint is None else sigint
     explicit = ss.timeIntegration.solverType == exu.DynamicSolverType.VelocityVerlet
     solver = exu.MainSolverExplicit() if explicit else exu.MainSolverImplicitSecondOrder()
-    with sigint.deferred(), _console(not explicit):
+    with _console(not explicit):
         try:
-            ok = solver.SolveSystem(model.mbs, ss)
+            ok = sigint.call(model, solver.SolveSystem, model.mbs, ss)
+        except (KeyboardInterrupt, ParameterError):
+            raise
         except Exception as err:   # Exudyn raises on singular Jacobians and similar
-            if sigint.count:
-                raise KeyboardInterrupt from None
-            if model.law_error() is not None:
-                raise model.law_error() from None
             raise RunFailure(Failure.SOLVER, f"Exudyn solver raised: {err}".strip()) from None
-    if sigint.count:
-        raise KeyboardInterrupt
     if model.law_error() is not None:   # a drive law that failed inside Exudyn: bad input, named
         raise model.law_error()
     if not ok:
@@ -720,13 +738,9 @@ def _partial(err: RunFailure, stages, lockups, info, data, t, locked) -> RunFail
 def linearized(model: A.Model, settings_, **options):
     """Exudyn's ComputeLinearizedSystem of the model (M, K, D, ...), which evaluates the drive
     laws: a law that fails there (at t = 0 before the first step, say) is the ParameterError it
-    raised, not Exudyn's wrapped error with its traceback."""
-    try:
-        return model.mbs.ComputeLinearizedSystem(settings_, **options)
-    except Exception:
-        if model.law_error() is not None:
-            raise model.law_error() from None
-        raise
+    raised, and Ctrl-C a KeyboardInterrupt, not Exudyn's wrapped error with its traceback
+    (``Sigint.call``)."""
+    return Sigint().call(model, model.mbs.ComputeLinearizedSystem, settings_, **options)
 
 
 def mass_matrix(model: A.Model) -> csc_matrix:
