@@ -264,6 +264,51 @@ class Expression:
         return _shown(self.source) if isinstance(self.source, str) else getattr(self.source, "__name__", "function")
 
 
+MAGNITUDE = 1e38
+"""The largest magnitude of a scenario's dimensional parameters (lengths, masses, inertias,
+stiffnesses, dampers, torques, times, scales), and 1 / MAGNITUDE the smallest nonzero one.  The
+model forms products and ratios of up to eight of them: the Newton residual's squared 2-norm
+(EA / h q)^2, the iteration matrix's mass term rho h^3 / (beta dt^2) next to its stiffness EI / h^3,
+the frequencies' squares EI / (rho A L^4), the energies u' M v.  With every factor within
+10^(+-308/8) = 10^(+-38) each such product stays inside double precision's normal range
+(2.2e-308 .. 1.8e308), so none overflows to inf or underflows to 0 (numpy's 'overflow' and
+'invalid value' warnings, Exudyn's 'matrix is not factorized').  Ratios that can still be too
+far apart for the solver (a step too long for the stiffest mode) are checked when a run starts
+(models.outputs.check_request)."""
+
+ANGLE_LIMIT = 2 * math.pi * 1e3
+"""rad: the largest |angle| of a spring's neutral or a stop (a thousand turns).  theta is followed
+continuously (whole turns added to atan2's), so an angle A carries round-off eps A, here at most
+1.4e-12 rad, 1e-9 of the default stop width."""
+
+STOP_WIDTH_MIN = 1e-9
+"""rad: the narrowest stop ramp, 1e3 times the round-off of theta at ANGLE_LIMIT: a narrower one
+is a jump in stiffness that Newton cannot see (its ramp is below theta's last digits)."""
+
+ROOT_LIMIT = 1e6
+"""The largest distance of a boom's root from the hub's reference point, in lengths of that boom:
+node positions are root + i h, and at 1e6 L they keep 10 digits of an element's length h
+(eps 1e6 L / h = 2.2e-10 n_el)."""
+
+
+def _sized(check, name: str, value) -> float:
+    """``check(name, value)`` (case.positive, nonnegative or real), refused by name if nonzero and
+    outside MAGNITUDE's range."""
+    x = check(name, value)
+    if x != 0 and not 1 / MAGNITUDE <= abs(x) <= MAGNITUDE:
+        raise ParameterError(f"{name} must be within {1 / MAGNITUDE:g} .. {MAGNITUDE:g} in magnitude (or 0 where 0 "
+                             f"is allowed): the products the model forms must stay within double precision, "
+                             f"got {x:g}")
+    return x
+
+
+def _angle(name: str, value) -> float:
+    x = real(name, value)
+    if abs(x) > ANGLE_LIMIT:
+        raise ParameterError(f"{name} must be within +-{ANGLE_LIMIT:.6g} rad (a thousand turns), got {x:g}")
+    return x
+
+
 def _expression(obj, name, variables, where):
     value = getattr(obj, name)
     if not isinstance(value, Expression):
@@ -305,7 +350,7 @@ class GuidedHub:
     kind = "guided"
 
     def check(self, where="hub"):
-        object.__setattr__(self, "mass", positive(f"{where}.mass", self.mass))
+        object.__setattr__(self, "mass", _sized(positive, f"{where}.mass", self.mass))
         object.__setattr__(self, "direction", _vector(f"{where}.direction", self.direction, unit=True))
 
 
@@ -319,8 +364,8 @@ class FreeHub:
     kind = "free"
 
     def check(self, where="hub"):
-        object.__setattr__(self, "mass", positive(f"{where}.mass", self.mass))
-        object.__setattr__(self, "inertia", positive(f"{where}.inertia", self.inertia))
+        object.__setattr__(self, "mass", _sized(positive, f"{where}.mass", self.mass))
+        object.__setattr__(self, "inertia", _sized(positive, f"{where}.inertia", self.inertia))
 
 
 @dataclass(frozen=True)
@@ -385,10 +430,10 @@ class SpringDrive:
     kind = "spring"
 
     def check(self, where):
-        object.__setattr__(self, "stiffness", nonnegative(f"{where}.stiffness", self.stiffness))
-        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
+        object.__setattr__(self, "stiffness", _sized(nonnegative, f"{where}.stiffness", self.stiffness))
+        object.__setattr__(self, "damping", _sized(nonnegative, f"{where}.damping", self.damping))
         if self.neutral is not None:
-            object.__setattr__(self, "neutral", real(f"{where}.neutral", self.neutral))
+            object.__setattr__(self, "neutral", _angle(f"{where}.neutral", self.neutral))
 
     def relaxed(self, lock_angle: float) -> float:
         return lock_angle if self.neutral is None else self.neutral
@@ -408,7 +453,7 @@ class TorqueDrive:
     kind = "torque"
 
     def check(self, where):
-        object.__setattr__(self, "torque", real(f"{where}.torque", self.torque))
+        object.__setattr__(self, "torque", _sized(real, f"{where}.torque", self.torque))
 
     def torque_at(self, theta, theta_dot, t, state, lock_angle):
         return self.torque
@@ -447,7 +492,7 @@ class LawDrive:
             if callable(self.law):
                 variables = ("theta", "theta_dot", "t", "state")[:4 if _takes_four(self.law) else 3]
             object.__setattr__(self, "law", Expression(self.law, variables, f"{where}.law"))
-        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
+        object.__setattr__(self, "damping", _sized(nonnegative, f"{where}.damping", self.damping))
 
     @property
     def uses_state(self) -> bool:
@@ -504,10 +549,12 @@ class StopDrive:
     kind = "stop"
 
     def check(self, where):
-        object.__setattr__(self, "angle", real(f"{where}.angle", self.angle))
-        object.__setattr__(self, "stiffness", positive(f"{where}.stiffness", self.stiffness))
-        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
-        object.__setattr__(self, "width", positive(f"{where}.width", self.width))
+        object.__setattr__(self, "angle", _angle(f"{where}.angle", self.angle))
+        object.__setattr__(self, "stiffness", _sized(positive, f"{where}.stiffness", self.stiffness))
+        object.__setattr__(self, "damping", _sized(nonnegative, f"{where}.damping", self.damping))
+        object.__setattr__(self, "width", _sized(positive, f"{where}.width", self.width))
+        if self.width < STOP_WIDTH_MIN:
+            raise ParameterError(f"{where}.width must be >= {STOP_WIDTH_MIN:g} rad, got {self.width:g}")
         if self.side not in (1, -1) or isinstance(self.side, bool):
             raise ParameterError(f"{where}.side must be +1 (theta <= angle) or -1 (theta >= angle), got {self.side!r}")
 
@@ -569,8 +616,8 @@ class SpringLatch:
     kind = "spring"
 
     def check(self, where):
-        object.__setattr__(self, "stiffness", positive(f"{where}.stiffness", self.stiffness))
-        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
+        object.__setattr__(self, "stiffness", _sized(positive, f"{where}.stiffness", self.stiffness))
+        object.__setattr__(self, "damping", _sized(nonnegative, f"{where}.damping", self.damping))
 
 
 @dataclass(frozen=True)
@@ -619,12 +666,15 @@ class Boom:
 
     def check(self, where="boom"):
         for name in ("length", "EI", "mass_per_length"):
-            object.__setattr__(self, name, positive(f"{where}.{name}", getattr(self, name)))
+            object.__setattr__(self, name, _sized(positive, f"{where}.{name}", getattr(self, name)))
         for name in ("tip_mass", "tip_inertia"):
-            object.__setattr__(self, name, nonnegative(f"{where}.{name}", getattr(self, name)))
+            object.__setattr__(self, name, _sized(nonnegative, f"{where}.{name}", getattr(self, name)))
         if self.EA is not None:
-            object.__setattr__(self, "EA", positive(f"{where}.EA", self.EA))
+            object.__setattr__(self, "EA", _sized(positive, f"{where}.EA", self.EA))
         object.__setattr__(self, "root", _vector(f"{where}.root", self.root))
+        if math.hypot(*self.root) > ROOT_LIMIT * self.length:
+            raise ParameterError(f"{where}.root must lie within {ROOT_LIMIT:g} lengths ({where}.length = "
+                                 f"{self.length:g}) of the hub's reference point, got {self.root}")
         object.__setattr__(self, "direction", _vector(f"{where}.direction", self.direction, unit=True))
         if self.sense not in (1, -1) or isinstance(self.sense, bool):
             raise ParameterError(f"{where}.sense must be +1 (counter-clockwise) or -1 (clockwise), got {self.sense!r}")
@@ -700,10 +750,10 @@ class End:
     after: float = 0.0
 
     def check(self, where="end"):
-        object.__setattr__(self, "time", positive(f"{where}.time", self.time))
+        object.__setattr__(self, "time", _sized(positive, f"{where}.time", self.time))
         if self.event not in EVENTS:
             raise ParameterError(f"{where}.event must be one of {EVENTS[1:]} or absent, got {self.event!r}")
-        object.__setattr__(self, "after", nonnegative(f"{where}.after", self.after))
+        object.__setattr__(self, "after", _sized(nonnegative, f"{where}.after", self.after))
 
     @property
     def horizon(self) -> float:
@@ -724,7 +774,7 @@ class Scales:
 
     def check(self, where="scales"):
         for f in fields(self):
-            object.__setattr__(self, f.name, positive(f"{where}.{f.name}", getattr(self, f.name)))
+            object.__setattr__(self, f.name, _sized(positive, f"{where}.{f.name}", getattr(self, f.name)))
 
     def unit(self, kind: str | None) -> float:
         """One nondimensional unit of ``kind`` (None: an angle, 1) in the scenario's units."""
@@ -759,7 +809,7 @@ class Solver:
 
     def check(self, where="solver"):
         if self.dt is not None:
-            object.__setattr__(self, "dt", positive(f"{where}.dt", self.dt))
+            object.__setattr__(self, "dt", _sized(positive, f"{where}.dt", self.dt))
         rho = real(f"{where}.spectral_radius", self.spectral_radius)
         if not 0 <= rho <= 1:
             raise ParameterError(f"{where}.spectral_radius must be in [0, 1], got {rho}")
@@ -893,12 +943,22 @@ def loads(text: str, source: str | None = None) -> Scenario:
         raise ParameterError(f"{where}{err}") from None
 
 
+SCENARIO_FILE_LIMIT = 2**24
+"""bytes: the largest scenario file read (16 MiB; the examples are ~1 kB): /dev/zero or a wrong
+file is refused instead of read until memory runs out."""
+
+
 def read(path) -> Scenario:
+    """The scenario of TOML file ``path``; a ParameterError naming it for anything that is not one."""
     try:
         with open(path, "rb") as f:
-            text = f.read().decode("utf-8")
+            data = f.read(SCENARIO_FILE_LIMIT + 1)
     except OSError as err:
         raise ParameterError(f"cannot read scenario file {path}: {err.strerror}") from None
+    if len(data) > SCENARIO_FILE_LIMIT:
+        raise ParameterError(f"{path}: not a scenario file: longer than {SCENARIO_FILE_LIMIT >> 20} MiB")
+    try:
+        text = data.decode("utf-8")
     except UnicodeDecodeError as err:   # TOML is UTF-8 (a file saved as UTF-16, say)
         raise ParameterError(f"{path}: not a TOML file: not UTF-8 text ({err.reason} at byte {err.start})") from None
     return loads(text, source=str(path))

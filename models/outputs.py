@@ -231,15 +231,62 @@ def check_cost(sc: S.Scenario, allow_expensive: bool = False) -> None:
                    run=f"{steps:.3g} steps of {n_el} elements (every boom's n_el), each step's state kept")
 
 
+STIFF_STEP_LIMIT = 2e9
+"""The largest (omega_max dt)^2 of a generalized-alpha run, omega_max the highest frequency of a
+boom (``stiffest_mode``).  Newton's iteration matrix is K + M / (beta dt^2) and its tolerance is
+relative to a residual that the stiff modes dominate, so at a large (omega_max dt)^2 the slow
+motion (the deployment itself) drowns in the stiff one.  Measured on a pinned boom under a
+constant torque (n_el 4, dt 0.01, EI raised, EA = 1e5 EI / L^2): theta at t = 0.5 is the rigid
+pendulum's to 4 digits at (omega_max dt)^2 = 1.5e9, 0.6 % off at 1.5e10, 20 % off at 1.5e11,
+of the wrong sign at 1.5e14, and Exudyn's factorisation fails beyond."""
+
+
+def stiffest_mode(b: S.Boom) -> tuple[float, str]:
+    """(omega_max^2, the parameter that makes it) of boom b: an upper bound, the sum of the
+    highest element frequencies of Exudyn's cable, omega^2 = 92 EA / (rho h^2) axial and
+    3600 EI / (rho h^4) bending, and of the root's springs (drive springs, stops, a spring
+    latch: 405 k / (rho h^3), the root slope's mass ~ rho h^3); h = L / n_el, rho the mass per
+    length.  The constants are the largest eigenvalue of M^-1 K from Exudyn's linearisation over
+    each term alone (n_el 4 and 8, to 0.1 %)."""
+    h, rho = b.length / b.n_el, b.mass_per_length
+    k = sum(d.stiffness for d in b.drives if isinstance(d, (S.SpringDrive, S.StopDrive))) + \
+        (b.latch.stiffness if isinstance(b.latch, S.SpringLatch) else 0.0)
+    terms = {"EA": 92.0 * A.axial_stiffness(b) / (rho * h**2), "EI": 3600.0 * b.EI / (rho * h**4),
+             "its root springs' stiffness": 405.0 * k / (rho * h**3)}
+    return sum(terms.values()), max(terms, key=terms.get)
+
+
+def check_representable(sc: S.Scenario) -> None:
+    """Refuse what the parameters' ranges (scenario.MAGNITUDE) leave to combinations: a boom's
+    EA (its own, or the default from EI / L^2) outside that range, and a generalized-alpha step
+    too long for a boom's stiffest mode (STIFF_STEP_LIMIT)."""
+    for i, b in enumerate(sc.booms):
+        EA = A.axial_stiffness(b)
+        if not 1 / S.MAGNITUDE <= EA <= S.MAGNITUDE:
+            raise ParameterError(f"boom[{i}].EA = {EA:g} (default {A.DEFAULT_AXIAL_FACTOR:g} EI / length^2 when not "
+                                 f"given) must be within {1 / S.MAGNITUDE:g} .. {S.MAGNITUDE:g}")
+        if sc.solver.explicit:    # velocity Verlet has no Newton; its own step limit is checked at the start
+            continue
+        omega2, what = stiffest_mode(b)
+        if omega2 * sc.dt**2 > STIFF_STEP_LIMIT:
+            raise ParameterError(
+                f"solver.dt = {sc.dt:g} is too long for boom[{i}]'s stiffest mode (omega ~ {math.sqrt(omega2):.3g} from "
+                f"{what}, mass_per_length = {b.mass_per_length:g}, n_el = {b.n_el}): (omega dt)^2 = "
+                f"{omega2 * sc.dt**2:.3g} > {STIFF_STEP_LIMIT:g}, where Newton loses the boom's slow motion to the "
+                f"stiff one; use solver.dt <= {math.sqrt(STIFF_STEP_LIMIT / omega2):.3g}")
+
+
 def check_request(sc: S.Scenario, shapes_at=(), allow_expensive: bool = False) -> tuple[float, ...]:
     """What ``simulate_scenario`` checks before it builds anything: the instants ``shapes_at``
     (one or several, in [0, end.time], or to end.time + end.after with an end event; returned as
-    a tuple) and the cost (``check_cost``)."""
+    a tuple), what the scenario's ranges leave to combinations (``check_representable``) and the
+    cost (``check_cost``)."""
     at = tuple(R.real("shapes_at", x) for x in np.atleast_1d(np.asarray(shapes_at, dtype=object)))
     late = [x for x in at if not 0 <= x <= sc.end.horizon]
     if late:
         what = "end.time + end.after" if sc.end.event else "end.time"
         raise ParameterError(f"shapes_at must be in [0, {what} = {sc.end.horizon!r}], got {late[0]!r}")
+    check_representable(sc)
     check_cost(sc, allow_expensive)
     return at
 

@@ -92,13 +92,22 @@ def residual_floor(sc: S.Scenario) -> float:
                      for b in sc.booms))
 
 
+def force_scale(sc: S.Scenario) -> float:
+    """The force unit of the Newton residual, max EI / L^2 over the booms (1 in the memo's units,
+    where _NEWTON_ATOL is Exudyn's default): the absolute tolerance scales with it, so that a
+    scenario in other units converges as far.  A fixed 1e-10 let Newton stop at once on a boom of
+    EI = mass_per_length = 1e-12 under a torque of 1e-13 (its residual starts below it): the run
+    'locked' at t = 0.46, the same boom in units 1e12 larger does not lock by t = 0.5."""
+    return max(b.EI / b.length**2 for b in sc.booms)
+
+
 def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
              scenario: S.Scenario | None = None, from_rest: bool = False) -> exu.SimulationSettings:
     """Generalized-alpha settings with fixed steps, no files, sensors recorded at every step
     (velocity Verlet's instead where the scenario's solver says so, scenario.Solver).
 
-    scenario: scales the Newton absolute tolerance to the residual's round-off floor (see
-    ``residual_floor``); from_rest: the start of deployment, where the initial accelerations
+    scenario: scales the Newton absolute tolerance to its force unit (``force_scale``) and keeps it
+    above the residual's round-off floor (see ``residual_floor``); from_rest: the start of deployment, where the initial accelerations
     are not computed (a_0 = 0, see docs/models.md): the preload torque k pi/2, applied suddenly
     to the root slope coordinates, gives them accelerations growing like n_el^3 (slope
     coordinates carry mass ~ rho h^3), and generalized-alpha's predictor puts h^2 a_0 into the
@@ -122,7 +131,7 @@ def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
         return ss
     ti.newton.relativeTolerance = _NEWTON_RTOL
     ti.newton.absoluteTolerance = _NEWTON_ATOL if scenario is None else \
-        max(_NEWTON_ATOL, _FLOOR_FACTOR * residual_floor(scenario))
+        max(_NEWTON_ATOL * force_scale(scenario), _FLOOR_FACTOR * residual_floor(scenario))
     # Fixed steps dtau.  Only where Newton truly diverges (e.g. the first step at k = 100, zeta = 0,
     # n_el = 64, dtau = 2e-3: the root element turns too far in one step) Exudyn halves that step,
     # at most _MAX_HALVINGS times, then fails; the runs count such steps (info["reduced_steps"]).
