@@ -237,14 +237,14 @@ def _simulate(args) -> int:
         check_folder("--out", args.out)
     from .compare.files import scenario_record, write_scenario
     from .models.outputs import simulate_scenario   # Exudyn only once the command runs
-    from .scenario import LawFailure
+    from .scenario import ScenarioError
 
     shapes_at = () if args.shapes_at is None else tuple(_grid_number("--shapes-at", x) for x in _items(args.shapes_at))
     if shapes_at and not args.out:
         raise ParameterError("--shapes-at writes the shapes to --out: give --out DIR too")
     try:
         result = simulate_scenario(sc, shapes_at=shapes_at, allow_expensive=args.allow_expensive)
-    except LawFailure as err:    # a law or hub motion that failed in the run: its file too
+    except ScenarioError as err:    # found when the run starts (a law that failed, a step too long): its file too
         raise ParameterError(f"{args.file}: {err}") from None
     shown = {s.t for s in result.shapes}
     if len(shown) < len(shapes_at):

@@ -25,6 +25,7 @@ import inspect
 import math
 import numbers
 import signal
+import sys
 import threading
 import tomllib
 from contextlib import contextmanager
@@ -42,9 +43,14 @@ NAMES.update(abs=abs, min=min, max=max)
 """What an expression may use besides its variables: math's functions and pi, abs, min, max."""
 
 
-class LawFailure(ParameterError):
+class ScenarioError(ParameterError):
+    """Bad input in a scenario that is found when a run starts or runs, not when it is made (the
+    CLI names the scenario file before it)."""
+
+
+class LawFailure(ScenarioError):
     """A law (a drive's, a prescribed hub's) that failed where a run evaluated it: bad input that
-    only running it finds (the CLI names the scenario file before it)."""
+    only running it finds."""
 
 
 LAW_TIME_LIMIT = 5.0
@@ -169,8 +175,9 @@ def _compile(source: str, variables, where: str):
         if isinstance(node, ast.Constant) and (isinstance(node.value, complex) or
                                                not isinstance(node.value, (int, float))):
             raise ParameterError(f"{where}: {node.value!r} is not a real number, in {_shown(source)}")
-        if isinstance(node, ast.Constant) and isinstance(node.value, int) and abs(node.value) > 2**1023:
-            raise ParameterError(f"{where}: {node.value:.6g} is beyond a float's range, in {_shown(source)}")
+        if isinstance(node, ast.Constant) and isinstance(node.value, int) and abs(node.value) > sys.float_info.max:
+            raise ParameterError(f"{where}: a number of {len(str(node.value))} digits is beyond a float's range, "
+                                 f"in {_shown(source)}")
         if isinstance(node, ast.Call) and (not isinstance(node.func, ast.Name) or node.func.id not in NAMES
                                            or node.keywords):
             raise ParameterError(f"{where}: only math's functions may be called, by name, without keywords, "
@@ -238,6 +245,9 @@ class Expression:
                 signal.setitimer(signal.ITIMER_REAL, 0)
         if not math.isfinite(x):
             raise LawFailure(f"{self.where} = {self.describe()} is {x} at {self._at(values)}{self._when(values)}")
+        if abs(x) > MAGNITUDE:   # a torque or a position the model's products cannot carry (MAGNITUDE)
+            raise LawFailure(f"{self.where} = {self.describe()} is {x:g}, beyond +-{MAGNITUDE:g}, at "
+                             f"{self._at(values)}{self._when(values)}")
         return x
 
     def _read(self, values) -> list:

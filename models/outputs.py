@@ -263,13 +263,13 @@ def check_representable(sc: S.Scenario) -> None:
     for i, b in enumerate(sc.booms):
         EA = A.axial_stiffness(b)
         if not 1 / S.MAGNITUDE <= EA <= S.MAGNITUDE:
-            raise ParameterError(f"boom[{i}].EA = {EA:g} (default {A.DEFAULT_AXIAL_FACTOR:g} EI / length^2 when not "
+            raise S.ScenarioError(f"boom[{i}].EA = {EA:g} (default {A.DEFAULT_AXIAL_FACTOR:g} EI / length^2 when not "
                                  f"given) must be within {1 / S.MAGNITUDE:g} .. {S.MAGNITUDE:g}")
         if sc.solver.explicit:    # velocity Verlet has no Newton; its own step limit is checked at the start
             continue
         omega2, what = stiffest_mode(b)
         if omega2 * sc.dt**2 > STIFF_STEP_LIMIT:
-            raise ParameterError(
+            raise S.ScenarioError(
                 f"solver.dt = {sc.dt:g} is too long for boom[{i}]'s stiffest mode (omega ~ {math.sqrt(omega2):.3g} from "
                 f"{what}, mass_per_length = {b.mass_per_length:g}, n_el = {b.n_el}): (omega dt)^2 = "
                 f"{omega2 * sc.dt**2:.3g} > {STIFF_STEP_LIMIT:g}, where Newton loses the boom's slow motion to the "
