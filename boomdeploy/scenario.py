@@ -16,7 +16,9 @@ Geometry (plane x, y; angles counter-clockwise from +x):
 
 Functions of time and laws are either Python callables or expression strings (the form a TOML
 file holds) over the names listed in ``NAMES`` plus their variables, e.g.
-``"0.4*(t**2/2 + (15/(2*pi))**2*(cos(2*pi*t/15) - 1)) if t <= 15 else 6*t - 45"``.
+``"0.4*(t**2/2 + (15/(2*pi))**2*(cos(2*pi*t/15) - 1)) if t <= 15 else 6*t - 45"``, evaluated in
+floating point; each evaluation is timed (``Solver.law_time_limit``).  Parameter ranges:
+docs/schema.md, "Scenario files".
 """
 from __future__ import annotations
 
@@ -810,7 +812,10 @@ class Solver:
       frame-indifferent.  It solves no constraints: each root pin becomes an isotropic spring as
       stiff as one element of its boom (EA n_el / L), latches must be springs (or none), the hub
       fixed or free, and dt below its stability limit (checked at the start, ``run.verlet_dt_limit``).
-      Dampers make it first order and no longer conservative."""
+      Dampers make it first order and no longer conservative.
+
+    ``law_time_limit``: the longest one evaluation of a law or a prescribed hub's function may take,
+    in seconds (LAW_TIME_LIMIT; docs/schema.md, "Laws", says which kind of law it holds for)."""
 
     dt: float | None = None
     spectral_radius: float = 0.8

@@ -279,15 +279,15 @@ def check_representable(sc: S.Scenario) -> None:
 def check_request(sc: S.Scenario, shapes_at=(), allow_expensive: bool = False) -> tuple[float, ...]:
     """What ``simulate_scenario`` checks before it builds anything: the instants ``shapes_at``
     (one or several, in [0, end.time], or to end.time + end.after with an end event; returned as
-    a tuple), what the scenario's ranges leave to combinations (``check_representable``) and the
-    cost (``check_cost``)."""
+    a tuple), the cost (``check_cost``) and what the scenario's ranges leave to combinations
+    (``check_representable``)."""
     at = tuple(R.real("shapes_at", x) for x in np.atleast_1d(np.asarray(shapes_at, dtype=object)))
     late = [x for x in at if not 0 <= x <= sc.end.horizon]
     if late:
         what = "end.time + end.after" if sc.end.event else "end.time"
         raise ParameterError(f"shapes_at must be in [0, {what} = {sc.end.horizon!r}], got {late[0]!r}")
-    check_representable(sc)
     check_cost(sc, allow_expensive)
+    check_representable(sc)
     return at
 
 
