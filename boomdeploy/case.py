@@ -29,6 +29,9 @@ def real(name: str, value, allow_inf: bool = False) -> float:
         x = float(value)
     except (TypeError, ValueError):
         raise ParameterError(f"{name} must be a number, got {value!r}") from None
+    except OverflowError:   # an integer beyond a float (a TOML integer of 400 digits)
+        raise ParameterError(f"{name} must be a number within a float's range, got an integer of "
+                             f"{len(str(abs(value)))} digits") from None
     if math.isnan(x):
         raise ParameterError(f"{name} must be a finite number, got nan")
     if math.isinf(x) and not allow_inf:

@@ -297,6 +297,10 @@ STOP_WIDTH_MIN = 1e-9
 """rad: the narrowest stop ramp, 1e3 times the round-off of theta at ANGLE_LIMIT: a narrower one
 is a jump in stiffness that Newton cannot see (its ramp is below theta's last digits)."""
 
+N_EL_MAX = 2**31 - 1
+"""The most elements a boom may have: Exudyn numbers its nodes and objects with 32-bit ints (the
+cost guard, models.run.check_budget, refuses far fewer unless allow_expensive)."""
+
 ROOT_LIMIT = 1e6
 """The largest distance of a boom's root from the hub's reference point, in lengths of that boom:
 node positions are root + i h, and at 1e6 L they keep 10 digits of an element's length h
@@ -695,8 +699,10 @@ class Boom:
             raise ParameterError(f"{where}.lock_angle must be in [0, pi] (0: clamped from the start, pi: it "
                                  f"never locks), got {lock}")
         object.__setattr__(self, "lock_angle", lock)
-        if isinstance(self.n_el, bool) or not isinstance(self.n_el, numbers.Integral) or self.n_el < 1:
-            raise ParameterError(f"{where}.n_el must be an integer >= 1, got {self.n_el!r}")
+        n = self.n_el
+        if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 1 <= n <= N_EL_MAX:
+            shown = f"an integer of {len(str(n))} digits" if isinstance(n, numbers.Integral) and n > N_EL_MAX else repr(n)
+            raise ParameterError(f"{where}.n_el must be an integer >= 1 and <= {N_EL_MAX}, got {shown}")
         object.__setattr__(self, "n_el", int(self.n_el))   # numpy's integers too (a sweep over np.arange)
         if not isinstance(self.name, str):
             raise ParameterError(f"{where}.name must be a string, got {self.name!r}")

@@ -203,6 +203,7 @@ PHASES = [
     ("check_verlet_step", toml(law="0.1 + slow(t)", end=0.01, solver='method = "verlet"').replace(
         "dt = 0.01", "dt = 5e-5") + 'latch = { kind = "none" }\n'),                      # its stable step
     ("_solve", toml(**{'kind__"fixed"': 'kind = "prescribed"\nx = "slow(t)"'})),  # a hub motion
+    ("__post_init__", toml(**{'kind__"fixed"': 'kind = "prescribed"\nx = "slow(t)"'})),  # read: x(0)
     ("start_pose", toml(**{'kind__"fixed"': 'kind = "prescribed"\nx = "slow(t)"'})),
 ]
 
@@ -358,6 +359,10 @@ def test_toml_nested_too_deeply_is_exit_2_naming_the_file(tmp_path, text):
     (toml().replace("EI = 1.0", "EI = [1.0]"), r"boom\[0\]\.EI must be a number"),
     (toml().replace("law = \"0.1\"", "law = 0.1"), r"boom\[0\]\.drive\.law must be an expression string"),
     (toml(solver="law_time_limit = -1"), r"solver\.law_time_limit must be > 0"),
+    (toml(**{"EI__1.0": "EI = 1" + "0" * 400}), r"boom\[0\]\.EI must be a number within a float's range, got an "
+                                                r"integer of 401 digits$"),
+    (toml(**{"n_el__4": "n_el = 1" + "0" * 400}), r"boom\[0\]\.n_el must be an integer >= 1 and <= 2147483647, got an "
+                                                  r"integer of 401 digits$"),
 ])
 def test_a_malformed_scenario_file_is_exit_2_naming_it(tmp_path, text, message):
     refused(tmp_path, text, message)
