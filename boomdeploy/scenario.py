@@ -140,11 +140,28 @@ formula of floats, and each is a way to build huge objects or reach beyond NAMES
 
 
 class _Floats(ast.NodeTransformer):
-    """Every number a float and every power float's (``_pow``), so that each operation of an
-    expression takes a bounded time: no Python integer grows but linearly with the text."""
+    """Every value a float: numbers, the results of comparisons, ``not`` and calls (floor and ceil
+    return integers, True + True is one), and every power float's (``_pow``).  So no Python
+    integer arises, and each operation of an expression takes a bounded time."""
+
+    @staticmethod
+    def _float(node):
+        return ast.copy_location(ast.Call(ast.Name("_float", ast.Load()), [node], []), node)
 
     def visit_Constant(self, node):
         return ast.copy_location(ast.Constant(float(node.value)), node)
+
+    def visit_Compare(self, node):
+        self.generic_visit(node)
+        return self._float(node)
+
+    def visit_Call(self, node):
+        self.generic_visit(node)
+        return self._float(node)
+
+    def visit_UnaryOp(self, node):
+        self.generic_visit(node)
+        return self._float(node) if isinstance(node.op, ast.Not) else node
 
     def visit_BinOp(self, node):
         self.generic_visit(node)
@@ -231,7 +248,7 @@ class Expression:
             if self._code is None:
                 out = self.source(*values)
             else:
-                out = eval(self._code, {"__builtins__": {}, "_pow": _pow, **NAMES}, dict(zip(self.variables, values)))
+                out = eval(self._code, {"__builtins__": {}, "_pow": _pow, "_float": float, **NAMES}, dict(zip(self.variables, values)))
             if isinstance(out, (str, bytes)):   # float("1") would take text for a number
                 raise TypeError(f"it returned text, {out!r}, not a number")
             x = float(out)

@@ -288,9 +288,10 @@ def test_a_prescribed_hub_function_is_timed_when_the_scenario_is_made():
 
 @pytest.mark.parametrize("law", ["10**10**10", "2**2**2**2**2**2", "floor(1e300)**floor(1e300)",
                                  "((t==t)+(t==t))**((t==t)+(t==t))**((t==t)+(t==t)+(t==t))**100",
-                                 "(-10)**10**10", "exp(10)**exp(10)"])
+                                 "(-10)**10**10", "exp(10)**exp(10)", "floor(1e300)*floor(1e300)*floor(1e300)"])
 def test_a_runaway_power_is_refused_at_once_as_not_finite(tmp_path, law):
-    """Integer powers would run for hours inside one C call; in floating point they overflow."""
+    """Integer powers would run for hours inside one C call, and products of floor()s grow without
+    end; in floating point they overflow."""
     start = time.monotonic()
     refused(tmp_path, toml(law=law), r"boom\[0\]\.drive\.law = '.*' is -?inf at t = 0$")
     assert time.monotonic() - start < 30
