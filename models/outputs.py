@@ -256,10 +256,28 @@ def stiffest_mode(b: S.Boom) -> tuple[float, str]:
     return sum(terms.values()), max(terms, key=terms.get)
 
 
+HUB_INERTIA_MIN = 1e3 * np.finfo(float).eps
+"""The smallest inertia of a free hub over the booms' about its reference point (``booms_inertia``):
+the start accelerations solve with the rigid rotation of the whole system next to each boom's
+about its root, which differ by the hub's inertia alone; below eps of the booms' it is round-off
+and the matrix singular (measured: LinAlgError at 1e-17, runs at 1e-15), 1e3 eps keeps 3 digits."""
+
+
+def booms_inertia(sc: S.Scenario) -> float:
+    """An upper bound of the booms' (and tips') rotary inertia about the hub's reference point:
+    each boom's mass and tip mass at the distance of its tip, |root| + L, and the tip inertia."""
+    return sum((b.mass + b.tip_mass) * (math.hypot(*b.root) + b.length) ** 2 + b.tip_inertia for b in sc.booms)
+
+
 def check_representable(sc: S.Scenario) -> None:
     """Refuse what the parameters' ranges (scenario.MAGNITUDE) leave to combinations: a boom's
-    EA (its own, or the default from EI / L^2) outside that range, and a generalized-alpha step
-    too long for a boom's stiffest mode (STIFF_STEP_LIMIT)."""
+    EA (its own, or the default from EI / L^2) outside that range, a free hub's inertia lost in
+    round-off next to the booms' (HUB_INERTIA_MIN), and a generalized-alpha step too long for a
+    boom's stiffest mode (STIFF_STEP_LIMIT)."""
+    if isinstance(sc.hub, S.FreeHub) and sc.hub.inertia < HUB_INERTIA_MIN * booms_inertia(sc):
+        raise S.ScenarioError(f"hub.inertia = {sc.hub.inertia:g} is round-off next to the booms' inertia about the hub, "
+                              f"~{booms_inertia(sc):.3g}: it must be at least {HUB_INERTIA_MIN:.3g} of it, "
+                              f"{HUB_INERTIA_MIN * booms_inertia(sc):.3g}")
     for i, b in enumerate(sc.booms):
         EA = A.axial_stiffness(b)
         if not 1 / S.MAGNITUDE <= EA <= S.MAGNITUDE:

@@ -127,6 +127,9 @@ def test_extreme_parameters_are_refused_by_name(make, message):
                                                            r"mass_per_length = 1e-12.*use solver\.dt <= "),
     ({"EI__1.0": "EI = 1e30\nEA = 1e38"}, r"solver\.dt = 0\.01 is too long .* from EA"),
     ({"length__1.0": "length = 1e-30"}, r"boom\[0\]\.EA = 1e\+65 \(default 100000 EI / length\^2"),
+    ({'kind__"fixed"': 'kind = "free"\nmass = 1.0\ninertia = 1e-17'},
+     r"hub\.inertia = 1e-17 is round-off next to the booms' inertia about the hub, ~1: it must be at least 2\.22e-13"),
+    ({'kind__"fixed"': 'kind = "free"\nmass = 1e-38\ninertia = 1e-38'}, r"hub\.inertia = 1e-38 is round-off"),
 ])
 def test_extreme_inputs_from_the_cli_are_one_line_errors_without_warnings(tmp_path, replace, message):
     refused(tmp_path, toml(**replace), message)
