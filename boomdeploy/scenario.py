@@ -242,26 +242,28 @@ class Expression:
         outer, limit = _CLOCK.busy, _CLOCK.limit
         armed = limit is not None and not outer
         try:
-            _CLOCK.busy = True
-            if armed:
-                signal.setitimer(signal.ITIMER_REAL, limit)
-            if self._code is None:
-                out = self.source(*values)
-            else:
-                out = eval(self._code, {"__builtins__": {}, "_pow": _pow, "_float": float, **NAMES}, dict(zip(self.variables, values)))
-            if isinstance(out, (str, bytes)):   # float("1") would take text for a number
-                raise TypeError(f"it returned text, {out!r}, not a number")
-            x = float(out)
+            try:
+                _CLOCK.busy = True
+                if armed:
+                    signal.setitimer(signal.ITIMER_REAL, limit)
+                if self._code is None:
+                    out = self.source(*values)
+                else:
+                    out = eval(self._code, {"__builtins__": {}, "_pow": _pow, "_float": float, **NAMES},
+                               dict(zip(self.variables, values)))
+                if isinstance(out, (str, bytes)):   # float("1") would take text for a number
+                    raise TypeError(f"it returned text, {out!r}, not a number")
+                x = float(out)
+            finally:   # an alarm up to here is caught below; from here on it finds busy False and does nothing
+                _CLOCK.busy = outer
+                if armed:
+                    signal.setitimer(signal.ITIMER_REAL, 0)
         except _Overtime:
             raise LawFailure(f"{self.where} = {self.describe()} took longer than solver.law_time_limit = {limit:g} s "
                              f"(one evaluation) at {self._at(values)}{self._when(values)}") from None
         except Exception as err:   # a law's own failure: name the law and where it was evaluated
             raise LawFailure(f"{self.where} = {self.describe()} failed at {self._at(values)}: "
                              f"{type(err).__name__}: {err}{self._when(values)}") from None
-        finally:
-            _CLOCK.busy = outer
-            if armed:
-                signal.setitimer(signal.ITIMER_REAL, 0)
         if not math.isfinite(x):
             raise LawFailure(f"{self.where} = {self.describe()} is {x} at {self._at(values)}{self._when(values)}")
         if abs(x) > MAGNITUDE:   # a torque or a position the model's products cannot carry (MAGNITUDE)
