@@ -238,7 +238,8 @@ relative to a residual that the stiff modes dominate, so at a large (omega_max d
 motion (the deployment itself) drowns in the stiff one.  Measured on a pinned boom under a
 constant torque (n_el 4, dt 0.01, EI raised, EA = 1e5 EI / L^2): theta at t = 0.5 is the rigid
 pendulum's to 4 digits at (omega_max dt)^2 = 1.5e9, 0.6 % off at 1.5e10, 20 % off at 1.5e11,
-of the wrong sign at 1.5e14, and Exudyn's factorisation fails beyond."""
+of the wrong sign at 1.5e14; at mass_per_length = 1e-300 Exudyn's factorisation failed ("matrix
+is not factorized")."""
 
 
 def stiffest_mode(b: S.Boom) -> tuple[float, str]:
@@ -282,7 +283,7 @@ def check_representable(sc: S.Scenario) -> None:
         EA = A.axial_stiffness(b)
         if not 1 / S.MAGNITUDE <= EA <= S.MAGNITUDE:
             raise S.ScenarioError(f"boom[{i}].EA = {EA:g} (default {A.DEFAULT_AXIAL_FACTOR:g} EI / length^2 when not "
-                                 f"given) must be within {1 / S.MAGNITUDE:g} .. {S.MAGNITUDE:g}")
+                                  f"given) must be within {1 / S.MAGNITUDE:g} .. {S.MAGNITUDE:g}")
         if sc.solver.explicit:    # velocity Verlet has no Newton; its own step limit is checked at the start
             continue
         omega2, what = stiffest_mode(b)

@@ -107,11 +107,12 @@ def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
     (velocity Verlet's instead where the scenario's solver says so, scenario.Solver).
 
     scenario: scales the Newton absolute tolerance to its force unit (``force_scale``) and keeps it
-    above the residual's round-off floor (see ``residual_floor``); from_rest: the start of deployment, where the initial accelerations
-    are not computed (a_0 = 0, see docs/models.md): the preload torque k pi/2, applied suddenly
-    to the root slope coordinates, gives them accelerations growing like n_el^3 (slope
-    coordinates carry mass ~ rho h^3), and generalized-alpha's predictor puts h^2 a_0 into the
-    first guess, far outside Newton's convergence region on fine meshes.
+    above the residual's round-off floor (see ``residual_floor``); from_rest: the start of
+    deployment, where the initial accelerations are not computed (a_0 = 0, see docs/models.md):
+    the preload torque k pi/2, applied suddenly to the root slope coordinates, gives them
+    accelerations growing like n_el^3 (slope coordinates carry mass ~ rho h^3), and
+    generalized-alpha's predictor puts h^2 a_0 into the first guess, far outside Newton's
+    convergence region on fine meshes.
     """
     ss = exu.SimulationSettings()
     ss.solution.file.write = False
@@ -225,7 +226,7 @@ def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
     with _console(not explicit):
         try:
             ok = sigint.call(model, solver.SolveSystem, model.mbs, ss)
-        except (KeyboardInterrupt, ParameterError):
+        except ParameterError:     # a law's own error, named (Sigint.call)
             raise
         except Exception as err:   # Exudyn raises on singular Jacobians and similar
             raise RunFailure(Failure.SOLVER, f"Exudyn solver raised: {err}".strip()) from None
