@@ -119,9 +119,9 @@ def law_time_limit(limit: float):
 
 
 def _pow(a, b):
-    """a ** b of an expression, in floating point: an integer power such as 10**10**10 would run
-    for hours inside one C call that no signal interrupts; a float one overflows at once (inf,
-    refused as not finite).  (-8) ** (1/3) stays Python's complex number, refused as such."""
+    """a ** b of an expression, in floating point: an integer power such as 10**10**10 would build
+    a number of 1e10 digits (4 GB, hours); a float one overflows at once (inf, refused as not
+    finite).  (-8) ** (1/3) stays Python's complex number, refused as such."""
     try:
         return float(a) ** float(b)
     except OverflowError:

@@ -283,6 +283,18 @@ def test_a_python_law_past_its_time_limit_from_the_api():
     assert time.monotonic() - start < 20
 
 
+def test_a_python_law_stuck_in_an_integer_power_is_stopped_too():
+    """CPython's integer power checks for signals: 7**7**8 (2.2 s alone) ends at the limit."""
+    from boomdeploy.models.outputs import simulate_scenario
+
+    def power(theta, theta_dot, t):
+        return float(7 ** 7 ** 8 % 3)
+
+    sc = scenario(drive=S.LawDrive(power), solver=S.Solver(dt=0.01, law_time_limit=0.1))
+    with pytest.raises(S.LawFailure, match=r"^boom\[0\]\.drive\.law = power took longer than solver\.law_time_limit = 0\.1 s"):
+        simulate_scenario(sc)
+
+
 def test_a_prescribed_hub_function_is_timed_when_the_scenario_is_made():
     with pytest.raises(S.LawFailure, match=r"^hub\.y = <lambda> took longer than solver\.law_time_limit = 0\.2 s"):
         S.Scenario(hub=S.PrescribedHub(y=lambda t: time.sleep(60)), booms=(boom(lock_angle=0.0, drive=S.NoDrive()),),
