@@ -16,14 +16,21 @@ Geometry (plane x, y; angles counter-clockwise from +x):
 
 Functions of time and laws are either Python callables or expression strings (the form a TOML
 file holds) over the names listed in ``NAMES`` plus their variables, e.g.
-``"0.4*(t**2/2 + (15/(2*pi))**2*(cos(2*pi*t/15) - 1)) if t <= 15 else 6*t - 45"``.
+``"0.4*(t**2/2 + (15/(2*pi))**2*(cos(2*pi*t/15) - 1)) if t <= 15 else 6*t - 45"``, evaluated in
+floating point; each evaluation is timed (``Solver.law_time_limit``).  Parameter ranges:
+docs/schema.md, "Scenario files".
 """
 from __future__ import annotations
 
+import ast
 import inspect
 import math
 import numbers
+import signal
+import sys
+import threading
 import tomllib
+from contextlib import contextmanager
 from dataclasses import MISSING, dataclass, field, fields
 from typing import Callable, Union
 
@@ -38,18 +45,182 @@ NAMES.update(abs=abs, min=min, max=max)
 """What an expression may use besides its variables: math's functions and pi, abs, min, max."""
 
 
-class LawFailure(ParameterError):
+class ScenarioError(ParameterError):
+    """Bad input in a scenario that is found when a run starts or runs, not when it is made (the
+    CLI names the scenario file before it)."""
+
+
+class LawFailure(ScenarioError):
     """A law (a drive's, a prescribed hub's) that failed where a run evaluated it: bad input that
-    only running it finds (the CLI names the scenario file before it)."""
+    only running it finds."""
+
+
+LAW_TIME_LIMIT = 5.0
+"""s: the default ``solver.law_time_limit``, the longest one evaluation of a law may take.  The
+slowest law of the tests (a Python law reading the BoomState) takes ~20 us; 5 s is 1e5 times more,
+and a run makes ~10 evaluations a step."""
+
+
+LAW_TIME_LIMIT_MAX = 1e6
+"""s: the largest law_time_limit (11 days; signal.setitimer's seconds must fit its timeval)."""
+
+
+class _Overtime(BaseException):
+    """Raised by SIGALRM inside a law that ran past the time limit (a BaseException: a law's own
+    ``except Exception`` does not swallow it)."""
+
+
+class _LawClock:
+    """The state of law evaluation in the main thread: the time limit in force (None: none,
+    ``law_time_limit``), whether a law is being evaluated now (where run.Sigint raises
+    KeyboardInterrupt at once), and whether a Ctrl-C is pending (the next law raises it at once)."""
+
+    limit: float | None = None
+    busy: bool = False
+    interrupted: bool = False
+
+
+_CLOCK = _LawClock()
+
+
+def evaluating() -> bool:
+    """Whether a law is being evaluated now (in this process's main thread)."""
+    return _CLOCK.busy
+
+
+def interrupt(pending: bool) -> None:
+    """Mark a Ctrl-C as pending (run.Sigint, while Exudyn runs), so that every law evaluated until
+    it is cleared raises KeyboardInterrupt at once instead of running."""
+    _CLOCK.interrupted = pending
+
+
+def _alarm(signum, frame):
+    if _CLOCK.busy:
+        raise _Overtime
+
+
+@contextmanager
+def law_time_limit(limit: float):
+    """Within it, each law evaluation that takes longer than ``limit`` seconds is a LawFailure
+    naming it: SIGALRM (signal.setitimer) interrupts the law where it runs Python code.  Only in
+    the main thread and where nobody else uses SIGALRM (elsewhere there is no limit)."""
+    mine = signal.getsignal(signal.SIGALRM) is _alarm
+    if threading.current_thread() is not threading.main_thread() or not (
+            mine or (signal.getsignal(signal.SIGALRM) == signal.SIG_DFL and signal.getitimer(signal.ITIMER_REAL)[0] == 0)):
+        yield
+        return
+    before, previous = signal.signal(signal.SIGALRM, _alarm), _CLOCK.limit
+    _CLOCK.limit = limit
+    try:
+        yield
+    finally:
+        _CLOCK.limit = previous
+        signal.signal(signal.SIGALRM, before)
+
+
+def _pow(a, b):
+    """a ** b of an expression, in floating point: an integer power such as 10**10**10 would build
+    a number of 1e10 digits (4 GB, hours); a float one overflows at once (inf, refused as not
+    finite).  (-8) ** (1/3) stays Python's complex number, refused as such."""
+    try:
+        return float(a) ** float(b)
+    except OverflowError:
+        return math.copysign(math.inf, float(a)) if float(b) % 2 == 1 else math.inf
+    except ZeroDivisionError:   # 0.0 ** -1: a pole, not a number
+        return math.inf
+
+
+_OPERATORS = (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.FloorDiv, ast.Mod, ast.Pow, ast.UAdd, ast.USub, ast.Not,
+              ast.And, ast.Or, ast.Eq, ast.NotEq, ast.Lt, ast.LtE, ast.Gt, ast.GtE)
+_NODES = (ast.Expression, ast.BinOp, ast.UnaryOp, ast.BoolOp, ast.Compare, ast.IfExp, ast.Call, ast.Name, ast.Load,
+          ast.Constant) + _OPERATORS
+"""What an expression is made of: arithmetic, comparisons, conditionals, calls of NAMES, numbers.
+No attributes, subscripts, containers, comprehensions, strings or bit operations: none is a
+formula of floats, and each is a way to build huge objects or reach beyond NAMES."""
+
+
+class _Floats(ast.NodeTransformer):
+    """Every value a float: numbers, the results of comparisons, ``not`` and calls (floor and ceil
+    return integers, True + True is one), and every power float's (``_pow``).  So no Python
+    integer arises, and each operation of an expression takes a bounded time."""
+
+    @staticmethod
+    def _float(node):
+        return ast.copy_location(ast.Call(ast.Name("_float", ast.Load()), [node], []), node)
+
+    def visit_Constant(self, node):
+        return ast.copy_location(ast.Constant(float(node.value)), node)
+
+    def visit_Compare(self, node):
+        self.generic_visit(node)
+        return self._float(node)
+
+    def visit_Call(self, node):
+        self.generic_visit(node)
+        return self._float(node)
+
+    def visit_UnaryOp(self, node):
+        self.generic_visit(node)
+        return self._float(node) if isinstance(node.op, ast.Not) else node
+
+    def visit_BinOp(self, node):
+        self.generic_visit(node)
+        if isinstance(node.op, ast.Pow):
+            return ast.copy_location(ast.Call(ast.Name("_pow", ast.Load()), [node.left, node.right], []), node)
+        return node
+
+
+def _shown(source: str) -> str:
+    """An expression's text in a message: its repr, cut to 120 characters."""
+    text = repr(source)
+    return text if len(text) <= 120 else f"{text[:100]}...' ({len(source)} characters)"
+
+
+def _compile(source: str, variables, where: str):
+    """The code of expression ``source``, checked (``_NODES``, NAMES and ``variables`` only) and
+    made float (``_Floats``); a ParameterError naming ``where`` for anything else."""
+    try:
+        tree = ast.parse(source, where, "eval")
+    except SyntaxError as err:
+        raise ParameterError(f"{where}: not an expression: {_shown(source)} ({err.msg})") from None
+    except (RecursionError, MemoryError):   # nested too deep for the parser
+        raise ParameterError(f"{where}: the expression is nested too deeply ({len(source)} characters)") from None
+    names = set()
+    for node in ast.walk(tree):    # iterative: no recursion limit
+        if not isinstance(node, _NODES):
+            raise ParameterError(f"{where}: {type(node).__name__} is not allowed in an expression ({_shown(source)}): "
+                                 "numbers, + - * / // % **, comparisons, and/or/not, x if c else y, and calls "
+                                 "of math's functions only")
+        if isinstance(node, ast.Constant) and (isinstance(node.value, complex) or
+                                               not isinstance(node.value, (int, float))):
+            raise ParameterError(f"{where}: {node.value!r} is not a real number, in {_shown(source)}")
+        if isinstance(node, ast.Constant) and isinstance(node.value, int) and abs(node.value) > sys.float_info.max:
+            raise ParameterError(f"{where}: a number of {len(str(node.value))} digits is beyond a float's range, "
+                                 f"in {_shown(source)}")
+        if isinstance(node, ast.Call) and (not isinstance(node.func, ast.Name) or node.func.id not in NAMES
+                                           or node.keywords):
+            raise ParameterError(f"{where}: only math's functions may be called, by name, without keywords, "
+                                 f"in {_shown(source)}")
+        if isinstance(node, ast.Name):
+            names.add(node.id)
+    unknown = names - set(NAMES) - set(variables)
+    if unknown:
+        raise ParameterError(f"{where}: unknown name(s) {sorted(unknown)} in {_shown(source)}; "
+                             f"allowed: {', '.join(variables)} and math's functions")
+    try:
+        return compile(ast.fix_missing_locations(_Floats().visit(tree)), where, "eval"), frozenset(names)
+    except (RecursionError, MemoryError):
+        raise ParameterError(f"{where}: the expression is nested too deeply ({len(source)} characters)") from None
 
 
 @dataclass(frozen=True)
 class Expression:
     """A formula over ``variables`` (an expression string, or a Python callable taking them in order).
 
-    The string is compiled once; ``__call__`` evaluates it and returns a real float, or raises
-    LawFailure naming ``where`` (e.g. ``boom[1].drive.law``) and the values it was called with:
-    a law that turns complex or raises says which law it was."""
+    The string is compiled once, in floating point (``_compile``); ``__call__`` evaluates it and
+    returns a finite real float, or raises LawFailure naming ``where`` (e.g. ``boom[1].drive.law``),
+    the values it was called with and what went wrong: a law that turns complex, is not finite,
+    raises, or runs past the time limit in force (``law_time_limit``) says which law it was."""
 
     source: Union[str, Callable]
     variables: tuple
@@ -57,49 +228,120 @@ class Expression:
 
     def __post_init__(self):
         if callable(self.source):
-            code = None
+            code, names = None, frozenset(self.variables)
         elif isinstance(self.source, str):
-            try:
-                code = compile(self.source, self.where, "eval")
-            except SyntaxError as err:
-                raise ParameterError(f"{self.where}: not an expression: {self.source!r} ({err.msg})") from None
-            unknown = set(code.co_names) - set(NAMES) - set(self.variables)
-            if unknown:
-                raise ParameterError(f"{self.where}: unknown name(s) {sorted(unknown)} in {self.source!r}; "
-                                     f"allowed: {', '.join(self.variables)} and math's functions")
+            code, names = _compile(self.source, self.variables, self.where)
         else:
             raise ParameterError(f"{self.where} must be an expression string or a function, got {self.source!r}")
         object.__setattr__(self, "_code", code)
+        object.__setattr__(self, "_names", names)
 
     def __call__(self, *values) -> float:
+        if _CLOCK.interrupted:
+            raise KeyboardInterrupt
+        outer, limit = _CLOCK.busy, _CLOCK.limit
+        armed = limit is not None and not outer
         try:
-            if self._code is None:
-                out = self.source(*values)
-            else:
-                out = eval(self._code, {"__builtins__": {}, **NAMES}, dict(zip(self.variables, values)))
-            if isinstance(out, (str, bytes)):   # float("1") would take text for a number
-                raise TypeError(f"it returned text, {out!r}, not a number")
-            x = float(out)
+            try:
+                _CLOCK.busy = True
+                if armed:
+                    signal.setitimer(signal.ITIMER_REAL, limit)
+                if self._code is None:
+                    out = self.source(*values)
+                else:
+                    out = eval(self._code, {"__builtins__": {}, "_pow": _pow, "_float": float, **NAMES},
+                               dict(zip(self.variables, values)))
+                if isinstance(out, (str, bytes)):   # float("1") would take text for a number
+                    raise TypeError(f"it returned text, {out!r}, not a number")
+                x = float(out)
+            finally:   # an alarm up to here is caught below; from here on it finds busy False and does nothing
+                _CLOCK.busy = outer
+                if armed:
+                    signal.setitimer(signal.ITIMER_REAL, 0)
+        except _Overtime:
+            raise LawFailure(f"{self.where} = {self.describe()} took longer than solver.law_time_limit = {limit:g} s "
+                             f"(one evaluation) at {self._at(values)}{self._when(values)}") from None
         except Exception as err:   # a law's own failure: name the law and where it was evaluated
-            at = self._at(values)
-            raise LawFailure(f"{self.where} = {self.describe()} failed at {at}: "
-                             f"{type(err).__name__}: {err}") from None
+            raise LawFailure(f"{self.where} = {self.describe()} failed at {self._at(values)}: "
+                             f"{type(err).__name__}: {err}{self._when(values)}") from None
         if not math.isfinite(x):
-            raise LawFailure(f"{self.where} = {self.describe()} is {x} at {self._at(values)}")
+            raise LawFailure(f"{self.where} = {self.describe()} is {x} at {self._at(values)}{self._when(values)}")
+        if abs(x) > MAGNITUDE:   # a torque or a position the model's products cannot carry (MAGNITUDE)
+            raise LawFailure(f"{self.where} = {self.describe()} is {x:g}, beyond +-{MAGNITUDE:g}, at "
+                             f"{self._at(values)}{self._when(values)}")
         return x
 
+    def _read(self, values) -> list:
+        """(name, value) of what the formula read (a string reads only its names: a state it does
+        not use is not computed, so it is not shown); t for a formula that reads nothing."""
+        read = [(n, v) for n, v in zip(self.variables, values) if self.uses(n)]
+        return read or [(n, v) for n, v in zip(self.variables, values) if n == "t"]
+
     def _at(self, values) -> str:
-        """The values the formula read (a string reads only its names: a state it does not use is
-        not computed, so it is not shown), -0 as 0."""
+        """The values the formula read, -0 as 0."""
         return ", ".join(f"{n} = {v + 0.0:.6g}" if isinstance(v, (int, float)) else f"{n} = {v!r}"
-                         for n, v in zip(self.variables, values) if self.uses(n))
+                         for n, v in self._read(values)) or "its start"
+
+    def _when(self, values) -> str:
+        """The time of the evaluation, for a formula that does not read t (``_at`` shows it otherwise)."""
+        t = dict(zip(self.variables, values)).get("t")
+        return "" if t is None or "t" in dict(self._read(values)) else f" (at t = {t + 0.0:.6g})"
 
     def uses(self, name: str) -> bool:
         """Whether the formula reads variable ``name`` (a function: whether it takes it)."""
-        return name in self.variables and (self._code is None or name in self._code.co_names)
+        return name in self.variables and name in self._names
 
     def describe(self) -> str:
-        return repr(self.source) if isinstance(self.source, str) else getattr(self.source, "__name__", "function")
+        return _shown(self.source) if isinstance(self.source, str) else getattr(self.source, "__name__", "function")
+
+
+MAGNITUDE = 1e38
+"""The largest magnitude of a scenario's dimensional parameters (lengths, masses, inertias,
+stiffnesses, dampers, torques, times, scales), and 1 / MAGNITUDE the smallest nonzero one.  The
+model forms products and ratios of up to eight of them: the Newton residual's squared 2-norm
+(EA / h q)^2, the iteration matrix's mass term rho h^3 / (beta dt^2) next to its stiffness EI / h^3,
+the frequencies' squares EI / (rho A L^4), the energies u' M v.  With every factor within
+10^(+-308/8) = 10^(+-38) each such product stays inside double precision's normal range
+(2.2e-308 .. 1.8e308), so none overflows to inf or underflows to 0 (numpy's 'overflow' and
+'invalid value' warnings, Exudyn's 'matrix is not factorized').  Ratios that can still be too
+far apart for the solver (a step too long for the stiffest mode) are checked when a run starts
+(models.outputs.check_request)."""
+
+ANGLE_LIMIT = 2 * math.pi * 1e3
+"""rad: the largest |angle| of a spring's neutral or a stop (a thousand turns).  theta is followed
+continuously (whole turns added to atan2's), so an angle A carries round-off eps A, here at most
+1.4e-12 rad, 1e-9 of the default stop width."""
+
+STOP_WIDTH_MIN = 1e-9
+"""rad: the narrowest stop ramp, 1e3 times the round-off of theta at ANGLE_LIMIT: a narrower one
+is a jump in stiffness that Newton cannot see (its ramp is below theta's last digits)."""
+
+N_EL_MAX = 2**31 - 1
+"""The most elements a boom may have: Exudyn numbers its nodes and objects with 32-bit ints (the
+cost guard, models.run.check_budget, refuses far fewer unless allow_expensive)."""
+
+ROOT_LIMIT = 1e6
+"""The largest distance of a boom's root from the hub's reference point, in lengths of that boom:
+node positions are root + i h, and at 1e6 L they keep 10 digits of an element's length h
+(eps 1e6 L / h = 2.2e-10 n_el)."""
+
+
+def _sized(check, name: str, value) -> float:
+    """``check(name, value)`` (case.positive, nonnegative or real), refused by name if nonzero and
+    outside MAGNITUDE's range."""
+    x = check(name, value)
+    if x != 0 and not 1 / MAGNITUDE <= abs(x) <= MAGNITUDE:
+        raise ParameterError(f"{name} must be within {1 / MAGNITUDE:g} .. {MAGNITUDE:g} in magnitude (or 0 where 0 "
+                             f"is allowed): the products the model forms must stay within double precision, "
+                             f"got {x:g}")
+    return x
+
+
+def _angle(name: str, value) -> float:
+    x = real(name, value)
+    if abs(x) > ANGLE_LIMIT:
+        raise ParameterError(f"{name} must be within +-{ANGLE_LIMIT:.6g} rad (a thousand turns), got {x:g}")
+    return x
 
 
 def _expression(obj, name, variables, where):
@@ -143,7 +385,7 @@ class GuidedHub:
     kind = "guided"
 
     def check(self, where="hub"):
-        object.__setattr__(self, "mass", positive(f"{where}.mass", self.mass))
+        object.__setattr__(self, "mass", _sized(positive, f"{where}.mass", self.mass))
         object.__setattr__(self, "direction", _vector(f"{where}.direction", self.direction, unit=True))
 
 
@@ -157,8 +399,8 @@ class FreeHub:
     kind = "free"
 
     def check(self, where="hub"):
-        object.__setattr__(self, "mass", positive(f"{where}.mass", self.mass))
-        object.__setattr__(self, "inertia", positive(f"{where}.inertia", self.inertia))
+        object.__setattr__(self, "mass", _sized(positive, f"{where}.mass", self.mass))
+        object.__setattr__(self, "inertia", _sized(positive, f"{where}.inertia", self.inertia))
 
 
 @dataclass(frozen=True)
@@ -223,10 +465,10 @@ class SpringDrive:
     kind = "spring"
 
     def check(self, where):
-        object.__setattr__(self, "stiffness", nonnegative(f"{where}.stiffness", self.stiffness))
-        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
+        object.__setattr__(self, "stiffness", _sized(nonnegative, f"{where}.stiffness", self.stiffness))
+        object.__setattr__(self, "damping", _sized(nonnegative, f"{where}.damping", self.damping))
         if self.neutral is not None:
-            object.__setattr__(self, "neutral", real(f"{where}.neutral", self.neutral))
+            object.__setattr__(self, "neutral", _angle(f"{where}.neutral", self.neutral))
 
     def relaxed(self, lock_angle: float) -> float:
         return lock_angle if self.neutral is None else self.neutral
@@ -246,7 +488,7 @@ class TorqueDrive:
     kind = "torque"
 
     def check(self, where):
-        object.__setattr__(self, "torque", real(f"{where}.torque", self.torque))
+        object.__setattr__(self, "torque", _sized(real, f"{where}.torque", self.torque))
 
     def torque_at(self, theta, theta_dot, t, state, lock_angle):
         return self.torque
@@ -285,7 +527,7 @@ class LawDrive:
             if callable(self.law):
                 variables = ("theta", "theta_dot", "t", "state")[:4 if _takes_four(self.law) else 3]
             object.__setattr__(self, "law", Expression(self.law, variables, f"{where}.law"))
-        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
+        object.__setattr__(self, "damping", _sized(nonnegative, f"{where}.damping", self.damping))
 
     @property
     def uses_state(self) -> bool:
@@ -342,10 +584,12 @@ class StopDrive:
     kind = "stop"
 
     def check(self, where):
-        object.__setattr__(self, "angle", real(f"{where}.angle", self.angle))
-        object.__setattr__(self, "stiffness", positive(f"{where}.stiffness", self.stiffness))
-        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
-        object.__setattr__(self, "width", positive(f"{where}.width", self.width))
+        object.__setattr__(self, "angle", _angle(f"{where}.angle", self.angle))
+        object.__setattr__(self, "stiffness", _sized(positive, f"{where}.stiffness", self.stiffness))
+        object.__setattr__(self, "damping", _sized(nonnegative, f"{where}.damping", self.damping))
+        object.__setattr__(self, "width", _sized(positive, f"{where}.width", self.width))
+        if self.width < STOP_WIDTH_MIN:
+            raise ParameterError(f"{where}.width must be >= {STOP_WIDTH_MIN:g} rad, got {self.width:g}")
         if self.side not in (1, -1) or isinstance(self.side, bool):
             raise ParameterError(f"{where}.side must be +1 (theta <= angle) or -1 (theta >= angle), got {self.side!r}")
 
@@ -407,8 +651,8 @@ class SpringLatch:
     kind = "spring"
 
     def check(self, where):
-        object.__setattr__(self, "stiffness", positive(f"{where}.stiffness", self.stiffness))
-        object.__setattr__(self, "damping", nonnegative(f"{where}.damping", self.damping))
+        object.__setattr__(self, "stiffness", _sized(positive, f"{where}.stiffness", self.stiffness))
+        object.__setattr__(self, "damping", _sized(nonnegative, f"{where}.damping", self.damping))
 
 
 @dataclass(frozen=True)
@@ -457,12 +701,15 @@ class Boom:
 
     def check(self, where="boom"):
         for name in ("length", "EI", "mass_per_length"):
-            object.__setattr__(self, name, positive(f"{where}.{name}", getattr(self, name)))
+            object.__setattr__(self, name, _sized(positive, f"{where}.{name}", getattr(self, name)))
         for name in ("tip_mass", "tip_inertia"):
-            object.__setattr__(self, name, nonnegative(f"{where}.{name}", getattr(self, name)))
+            object.__setattr__(self, name, _sized(nonnegative, f"{where}.{name}", getattr(self, name)))
         if self.EA is not None:
-            object.__setattr__(self, "EA", positive(f"{where}.EA", self.EA))
+            object.__setattr__(self, "EA", _sized(positive, f"{where}.EA", self.EA))
         object.__setattr__(self, "root", _vector(f"{where}.root", self.root))
+        if math.hypot(*self.root) > ROOT_LIMIT * self.length:
+            raise ParameterError(f"{where}.root must lie within {ROOT_LIMIT:g} lengths ({where}.length = "
+                                 f"{self.length:g}) of the hub's reference point, got {self.root}")
         object.__setattr__(self, "direction", _vector(f"{where}.direction", self.direction, unit=True))
         if self.sense not in (1, -1) or isinstance(self.sense, bool):
             raise ParameterError(f"{where}.sense must be +1 (counter-clockwise) or -1 (clockwise), got {self.sense!r}")
@@ -471,8 +718,10 @@ class Boom:
             raise ParameterError(f"{where}.lock_angle must be in [0, pi] (0: clamped from the start, pi: it "
                                  f"never locks), got {lock}")
         object.__setattr__(self, "lock_angle", lock)
-        if isinstance(self.n_el, bool) or not isinstance(self.n_el, numbers.Integral) or self.n_el < 1:
-            raise ParameterError(f"{where}.n_el must be an integer >= 1, got {self.n_el!r}")
+        n = self.n_el
+        if isinstance(n, bool) or not isinstance(n, numbers.Integral) or not 1 <= n <= N_EL_MAX:
+            shown = f"an integer of {len(str(n))} digits" if isinstance(n, numbers.Integral) and n > N_EL_MAX else repr(n)
+            raise ParameterError(f"{where}.n_el must be an integer >= 1 and <= {N_EL_MAX}, got {shown}")
         object.__setattr__(self, "n_el", int(self.n_el))   # numpy's integers too (a sweep over np.arange)
         if not isinstance(self.name, str):
             raise ParameterError(f"{where}.name must be a string, got {self.name!r}")
@@ -538,10 +787,10 @@ class End:
     after: float = 0.0
 
     def check(self, where="end"):
-        object.__setattr__(self, "time", positive(f"{where}.time", self.time))
+        object.__setattr__(self, "time", _sized(positive, f"{where}.time", self.time))
         if self.event not in EVENTS:
             raise ParameterError(f"{where}.event must be one of {EVENTS[1:]} or absent, got {self.event!r}")
-        object.__setattr__(self, "after", nonnegative(f"{where}.after", self.after))
+        object.__setattr__(self, "after", _sized(nonnegative, f"{where}.after", self.after))
 
     @property
     def horizon(self) -> float:
@@ -562,7 +811,7 @@ class Scales:
 
     def check(self, where="scales"):
         for f in fields(self):
-            object.__setattr__(self, f.name, positive(f"{where}.{f.name}", getattr(self, f.name)))
+            object.__setattr__(self, f.name, _sized(positive, f"{where}.{f.name}", getattr(self, f.name)))
 
     def unit(self, kind: str | None) -> float:
         """One nondimensional unit of ``kind`` (None: an angle, 1) in the scenario's units."""
@@ -588,21 +837,29 @@ class Solver:
       frame-indifferent.  It solves no constraints: each root pin becomes an isotropic spring as
       stiff as one element of its boom (EA n_el / L), latches must be springs (or none), the hub
       fixed or free, and dt below its stability limit (checked at the start, ``run.verlet_dt_limit``).
-      Dampers make it first order and no longer conservative."""
+      Dampers make it first order and no longer conservative.
+
+    ``law_time_limit``: the longest one evaluation of a law or a prescribed hub's function may take,
+    in seconds (LAW_TIME_LIMIT; docs/schema.md, "Laws", says which kind of law it holds for)."""
 
     dt: float | None = None
     spectral_radius: float = 0.8
     method: str = "generalized-alpha"
+    law_time_limit: float = LAW_TIME_LIMIT
 
     def check(self, where="solver"):
         if self.dt is not None:
-            object.__setattr__(self, "dt", positive(f"{where}.dt", self.dt))
+            object.__setattr__(self, "dt", _sized(positive, f"{where}.dt", self.dt))
         rho = real(f"{where}.spectral_radius", self.spectral_radius)
         if not 0 <= rho <= 1:
             raise ParameterError(f"{where}.spectral_radius must be in [0, 1], got {rho}")
         object.__setattr__(self, "spectral_radius", rho)
         if self.method not in METHODS:
             raise ParameterError(f"{where}.method must be one of {', '.join(METHODS)}, got {self.method!r}")
+        limit = positive(f"{where}.law_time_limit", self.law_time_limit)
+        if limit > LAW_TIME_LIMIT_MAX:
+            raise ParameterError(f"{where}.law_time_limit must be <= {LAW_TIME_LIMIT_MAX:g} s, got {limit:g}")
+        object.__setattr__(self, "law_time_limit", limit)
 
     @property
     def explicit(self) -> bool:
@@ -628,9 +885,13 @@ class Scenario:
     def __post_init__(self):
         if not isinstance(self.name, str):
             raise ParameterError(f"name must be a string, got {self.name!r}")
+        if not isinstance(self.solver, Solver):
+            raise ParameterError(f"solver must be a Solver, got {self.solver!r}")
+        self.solver.check()
         if type(self.hub) not in HUBS.values():
             raise ParameterError(f"hub must be one of {', '.join(c.__name__ for c in HUBS.values())}, got {self.hub!r}")
-        self.hub.check()
+        with law_time_limit(self.solver.law_time_limit):   # a prescribed hub's functions are evaluated at t = 0
+            self.hub.check()
         booms = tuple(self.booms) if isinstance(self.booms, (list, tuple)) else None
         if not booms:
             raise ParameterError(f"booms must be a non-empty list of Boom, got {self.booms!r}")
@@ -645,9 +906,6 @@ class Scenario:
         if not isinstance(self.scales, Scales):
             raise ParameterError(f"scales must be a Scales, got {self.scales!r}")
         self.scales.check()
-        if not isinstance(self.solver, Solver):
-            raise ParameterError(f"solver must be a Solver, got {self.solver!r}")
-        self.solver.check()
         if self.solver.explicit:
             if not isinstance(self.hub, (FixedHub, FreeHub)):
                 raise ParameterError(f"solver.method = 'verlet' solves no constraints: the hub must be fixed or free, "
@@ -718,16 +976,29 @@ def loads(text: str, source: str | None = None) -> Scenario:
         return from_dict(tomllib.loads(text))
     except tomllib.TOMLDecodeError as err:
         raise ParameterError(f"{where}not a TOML file: {err}") from None
+    except RecursionError:   # tomllib parses arrays and inline tables recursively
+        raise ParameterError(f"{where}not a scenario file: its arrays or inline tables are nested too deeply "
+                             f"for the TOML reader") from None
     except ParameterError as err:
         raise ParameterError(f"{where}{err}") from None
 
 
+SCENARIO_FILE_LIMIT = 2**24
+"""bytes: the largest scenario file read (16 MiB; the examples are ~1 kB): /dev/zero or a wrong
+file is refused instead of read until memory runs out."""
+
+
 def read(path) -> Scenario:
+    """The scenario of TOML file ``path``; a ParameterError naming it for anything that is not one."""
     try:
         with open(path, "rb") as f:
-            text = f.read().decode("utf-8")
+            data = f.read(SCENARIO_FILE_LIMIT + 1)
     except OSError as err:
         raise ParameterError(f"cannot read scenario file {path}: {err.strerror}") from None
+    if len(data) > SCENARIO_FILE_LIMIT:
+        raise ParameterError(f"{path}: not a scenario file: longer than {SCENARIO_FILE_LIMIT >> 20} MiB")
+    try:
+        text = data.decode("utf-8")
     except UnicodeDecodeError as err:   # TOML is UTF-8 (a file saved as UTF-16, say)
         raise ParameterError(f"{path}: not a TOML file: not UTF-8 text ({err.reason} at byte {err.start})") from None
     return loads(text, source=str(path))

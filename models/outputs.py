@@ -231,16 +231,82 @@ def check_cost(sc: S.Scenario, allow_expensive: bool = False) -> None:
                    run=f"{steps:.3g} steps of {n_el} elements (every boom's n_el), each step's state kept")
 
 
+STIFF_STEP_LIMIT = 2e9
+"""The largest (omega_max dt)^2 of a generalized-alpha run, omega_max the highest frequency of a
+boom (``stiffest_mode``).  Newton's iteration matrix is K + M / (beta dt^2) and its tolerance is
+relative to a residual that the stiff modes dominate, so at a large (omega_max dt)^2 the slow
+motion (the deployment itself) drowns in the stiff one.  Measured on a pinned boom under a
+constant torque (n_el 4, dt 0.01, EI raised, EA = 1e5 EI / L^2): theta at t = 0.5 is the rigid
+pendulum's to 4 digits at (omega_max dt)^2 = 1.5e9, 0.6 % off at 1.5e10, 20 % off at 1.5e11,
+of the wrong sign at 1.5e14; at mass_per_length = 1e-300 Exudyn's factorisation failed ("matrix
+is not factorized")."""
+
+
+def stiffest_mode(b: S.Boom) -> tuple[float, str]:
+    """(omega_max^2, the parameter that makes it) of boom b: an upper bound, the sum of the
+    highest element frequencies of Exudyn's cable, omega^2 = 92 EA / (rho h^2) axial and
+    3600 EI / (rho h^4) bending, and of the root's springs (drive springs, stops, a spring
+    latch: 405 k / (rho h^3), the root slope's mass ~ rho h^3); h = L / n_el, rho the mass per
+    length.  The constants are the largest eigenvalue of M^-1 K from Exudyn's linearisation over
+    each term alone (n_el 4 and 8, to 0.1 %)."""
+    h, rho = b.length / b.n_el, b.mass_per_length
+    k = sum(d.stiffness for d in b.drives if isinstance(d, (S.SpringDrive, S.StopDrive))) + \
+        (b.latch.stiffness if isinstance(b.latch, S.SpringLatch) else 0.0)
+    terms = {"EA": 92.0 * A.axial_stiffness(b) / (rho * h**2), "EI": 3600.0 * b.EI / (rho * h**4),
+             "its root springs' stiffness": 405.0 * k / (rho * h**3)}
+    return sum(terms.values()), max(terms, key=terms.get)
+
+
+HUB_INERTIA_MIN = 1e3 * np.finfo(float).eps
+"""The smallest inertia of a free hub over the booms' about its reference point (``booms_inertia``):
+the start accelerations solve with the rigid rotation of the whole system next to each boom's
+about its root, which differ by the hub's inertia alone; below eps of the booms' it is round-off
+and the matrix singular (measured: LinAlgError at 1e-17, runs at 1e-15), 1e3 eps keeps 3 digits."""
+
+
+def booms_inertia(sc: S.Scenario) -> float:
+    """An upper bound of the booms' (and tips') rotary inertia about the hub's reference point:
+    each boom's mass and tip mass at the distance of its tip, |root| + L, and the tip inertia."""
+    return sum((b.mass + b.tip_mass) * (math.hypot(*b.root) + b.length) ** 2 + b.tip_inertia for b in sc.booms)
+
+
+def check_representable(sc: S.Scenario) -> None:
+    """Refuse what the parameters' ranges (scenario.MAGNITUDE) leave to combinations: a boom's
+    EA (its own, or the default from EI / L^2) outside that range, a free hub's inertia lost in
+    round-off next to the booms' (HUB_INERTIA_MIN), and a generalized-alpha step too long for a
+    boom's stiffest mode (STIFF_STEP_LIMIT)."""
+    if isinstance(sc.hub, S.FreeHub) and sc.hub.inertia < HUB_INERTIA_MIN * booms_inertia(sc):
+        raise S.ScenarioError(f"hub.inertia = {sc.hub.inertia:g} is round-off next to the booms' inertia about the hub, "
+                              f"~{booms_inertia(sc):.3g}: it must be at least {HUB_INERTIA_MIN:.3g} of it, "
+                              f"{HUB_INERTIA_MIN * booms_inertia(sc):.3g}")
+    for i, b in enumerate(sc.booms):
+        EA = A.axial_stiffness(b)
+        if not 1 / S.MAGNITUDE <= EA <= S.MAGNITUDE:
+            raise S.ScenarioError(f"boom[{i}].EA = {EA:g} (default {A.DEFAULT_AXIAL_FACTOR:g} EI / length^2 when not "
+                                  f"given) must be within {1 / S.MAGNITUDE:g} .. {S.MAGNITUDE:g}")
+        if sc.solver.explicit:    # velocity Verlet has no Newton; its own step limit is checked at the start
+            continue
+        omega2, what = stiffest_mode(b)
+        if omega2 * sc.dt**2 > STIFF_STEP_LIMIT:
+            raise S.ScenarioError(
+                f"solver.dt = {sc.dt:g} is too long for boom[{i}]'s stiffest mode (omega ~ {math.sqrt(omega2):.3g} from "
+                f"{what}, mass_per_length = {b.mass_per_length:g}, n_el = {b.n_el}): (omega dt)^2 = "
+                f"{omega2 * sc.dt**2:.3g} > {STIFF_STEP_LIMIT:g}, where Newton loses the boom's slow motion to the "
+                f"stiff one; use solver.dt <= {math.sqrt(STIFF_STEP_LIMIT / omega2):.3g}")
+
+
 def check_request(sc: S.Scenario, shapes_at=(), allow_expensive: bool = False) -> tuple[float, ...]:
     """What ``simulate_scenario`` checks before it builds anything: the instants ``shapes_at``
     (one or several, in [0, end.time], or to end.time + end.after with an end event; returned as
-    a tuple) and the cost (``check_cost``)."""
+    a tuple), the cost (``check_cost``) and what the scenario's ranges leave to combinations
+    (``check_representable``)."""
     at = tuple(R.real("shapes_at", x) for x in np.atleast_1d(np.asarray(shapes_at, dtype=object)))
     late = [x for x in at if not 0 <= x <= sc.end.horizon]
     if late:
         what = "end.time + end.after" if sc.end.event else "end.time"
         raise ParameterError(f"shapes_at must be in [0, {what} = {sc.end.horizon!r}], got {late[0]!r}")
     check_cost(sc, allow_expensive)
+    check_representable(sc)
     return at
 
 
@@ -259,18 +325,19 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
     R.positive("wall_limit", wall_limit)
     at = check_request(sc, shapes_at, allow_expensive)
     start = time.perf_counter()
-    model = A.assemble(sc)
-    states = []
-    failure, reason = None, ""
-    try:
-        run = R.run_stages(model, deadline=start + wall_limit, states=states, on_step=on_step)
-    except RunFailure as err:
-        run, failure, reason = err.partial, err.failure, err.reason
-    locked_at = {b.index: 0 for b in model.booms if b.boom.clamped}
-    for x in run.lockups:
-        locked_at[x.boom] = next(k for k, st in enumerate(run.stages) if x.boom in st.locked) \
-            if any(x.boom in st.locked for st in run.stages) else len(run.stages)
-    t, stage, series = histories(model, states, locked_at)
+    with S.law_time_limit(sc.solver.law_time_limit):   # every law evaluation of the run, linearisations too
+        model = A.assemble(sc)
+        states = []
+        failure, reason = None, ""
+        try:
+            run = R.run_stages(model, deadline=start + wall_limit, states=states, on_step=on_step)
+        except RunFailure as err:
+            run, failure, reason = err.partial, err.failure, err.reason
+        locked_at = {b.index: 0 for b in model.booms if b.boom.clamped}
+        for x in run.lockups:
+            locked_at[x.boom] = next(k for k, st in enumerate(run.stages) if x.boom in st.locked) \
+                if any(x.boom in st.locked for st in run.stages) else len(run.stages)
+        t, stage, series = histories(model, states, locked_at)
     _latch_moments(model, run, t, stage, series)
     if failure is not None:
         status = Status.FAILED

@@ -94,17 +94,27 @@ def residual_floor(sc: S.Scenario) -> float:
                      for b in sc.booms))
 
 
+def force_scale(sc: S.Scenario) -> float:
+    """The force unit of the Newton residual, max EI / L^2 over the booms (1 in the memo's units,
+    where _NEWTON_ATOL is Exudyn's default): the absolute tolerance scales with it, so that a
+    scenario in other units converges as far.  A fixed 1e-10 let Newton stop at once on a boom of
+    EI = mass_per_length = 1e-12 under a torque of 1e-13 (its residual starts below it): the run
+    'locked' at t = 0.46, the same boom in units 1e12 larger does not lock by t = 0.5."""
+    return max(b.EI / b.length**2 for b in sc.booms)
+
+
 def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
              scenario: S.Scenario | None = None, from_rest: bool = False) -> exu.SimulationSettings:
     """Generalized-alpha settings with fixed steps, no files, sensors recorded at every step
     (velocity Verlet's instead where the scenario's solver says so, scenario.Solver).
 
-    scenario: scales the Newton absolute tolerance to the residual's round-off floor (see
-    ``residual_floor``); from_rest: the start of deployment, where the initial accelerations
-    are not computed (a_0 = 0, see docs/models.md): the preload torque k pi/2, applied suddenly
-    to the root slope coordinates, gives them accelerations growing like n_el^3 (slope
-    coordinates carry mass ~ rho h^3), and generalized-alpha's predictor puts h^2 a_0 into the
-    first guess, far outside Newton's convergence region on fine meshes.
+    scenario: scales the Newton absolute tolerance to its force unit (``force_scale``) and keeps it
+    above the residual's round-off floor (see ``residual_floor``); from_rest: the start of
+    deployment, where the initial accelerations are not computed (a_0 = 0, see docs/models.md):
+    the preload torque k pi/2, applied suddenly to the root slope coordinates, gives them
+    accelerations growing like n_el^3 (slope coordinates carry mass ~ rho h^3), and
+    generalized-alpha's predictor puts h^2 a_0 into the first guess, far outside Newton's
+    convergence region on fine meshes.
     """
     ss = exu.SimulationSettings()
     ss.solution.file.write = False
@@ -124,7 +134,7 @@ def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
         return ss
     ti.newton.relativeTolerance = _NEWTON_RTOL
     ti.newton.absoluteTolerance = _NEWTON_ATOL if scenario is None else \
-        max(_NEWTON_ATOL, _FLOOR_FACTOR * residual_floor(scenario))
+        max(_NEWTON_ATOL * force_scale(scenario), _FLOOR_FACTOR * residual_floor(scenario))
     # Fixed steps dtau.  Only where Newton truly diverges (e.g. the first step at k = 100, zeta = 0,
     # n_el = 64, dtau = 2e-3: the root element turns too far in one step) Exudyn halves that step,
     # at most _MAX_HALVINGS times, then fails; the runs count such steps (info["reduced_steps"]).
@@ -136,15 +146,18 @@ def settings(dtau: float, tau0: float, tau1: float, spectral_radius: float, *,
 
 
 class Sigint:
-    """Ctrl-C during Exudyn solves, counted instead of raised.
+    """Ctrl-C during Exudyn's solves and linearisations, counted instead of raised.
 
     Exudyn catches every exception raised in a Python user function (the post-step function, a
-    spring law) and turns it into a failed solve: a KeyboardInterrupt would become a FAILED
-    result with its traceback as reason.  So, while ``deferred()`` is active and Python's own
-    SIGINT handler is in place (the main thread), the first Ctrl-C only counts; the post-step
-    function (StepWatch) stops the solve at the end of the step and ``_solve`` raises
-    KeyboardInterrupt once Exudyn returns.  A second one raises at once.  Elsewhere (a pool worker
-    that ignores SIGINT, a thread, a custom handler) the handler is left alone."""
+    spring law) and turns it into a failed solve or a ModelError with its traceback: a
+    KeyboardInterrupt would become a FAILED result, or exit 1 with Exudyn's dump.  So, while
+    ``deferred()`` is active and Python's own SIGINT handler is in place (the main thread), the
+    first Ctrl-C only counts and marks the interrupt pending for the laws (scenario.interrupt);
+    the post-step function (StepWatch) stops the solve at the end of the step, and a law being
+    evaluated (a slow one, sleeping, say) or called later raises KeyboardInterrupt at once, which
+    ends Exudyn's call; ``call`` raises KeyboardInterrupt once Exudyn returns.  A second Ctrl-C
+    raises at once.  Elsewhere (a pool worker that ignores SIGINT, a thread, a custom handler)
+    the handler is left alone."""
 
     def __init__(self):
         self.count = 0
@@ -158,7 +171,8 @@ class Sigint:
 
         def handler(signum, frame):
             self.count += 1
-            if self.count > 1:
+            S.interrupt(True)
+            if self.count > 1 or S.evaluating():
                 raise KeyboardInterrupt
 
         previous = signal.signal(signal.SIGINT, handler)
@@ -166,6 +180,24 @@ class Sigint:
             yield
         finally:
             signal.signal(signal.SIGINT, previous)
+            S.interrupt(False)
+
+    def call(self, model: A.Model, f, *args, **kwargs):
+        """Exudyn's ``f(*args, **kwargs)`` (a solve, a linearisation) with Ctrl-C deferred: its
+        result, or KeyboardInterrupt once it returns or raises after a Ctrl-C, or the error of a
+        law that failed inside it (ParameterError naming the law) instead of Exudyn's wrapped one."""
+        with self.deferred():
+            try:
+                out = f(*args, **kwargs)
+            except Exception:
+                if self.count:
+                    raise KeyboardInterrupt from None
+                if model.law_error() is not None:
+                    raise model.law_error() from None
+                raise
+        if self.count:
+            raise KeyboardInterrupt
+        return out
 
 
 @contextmanager
@@ -193,17 +225,13 @@ def _solve(model: B.Model, ss, sigint: Sigint | None = None) -> None:
     sigint = Sigint() if sigint is None else sigint
     explicit = ss.timeIntegration.solverType == exu.DynamicSolverType.VelocityVerlet
     solver = exu.MainSolverExplicit() if explicit else exu.MainSolverImplicitSecondOrder()
-    with sigint.deferred(), _console(not explicit):
+    with _console(not explicit):
         try:
-            ok = solver.SolveSystem(model.mbs, ss)
+            ok = sigint.call(model, solver.SolveSystem, model.mbs, ss)
+        except ParameterError:     # a law's own error, named (Sigint.call)
+            raise
         except Exception as err:   # Exudyn raises on singular Jacobians and similar
-            if sigint.count:
-                raise KeyboardInterrupt from None
-            if model.law_error() is not None:
-                raise model.law_error() from None
             raise RunFailure(Failure.SOLVER, f"Exudyn solver raised: {err}".strip()) from None
-    if sigint.count:
-        raise KeyboardInterrupt
     if model.law_error() is not None:   # a drive law that failed inside Exudyn: bad input, named
         raise model.law_error()
     if not ok:
@@ -722,13 +750,9 @@ def _partial(err: RunFailure, stages, lockups, info, data, t, locked) -> RunFail
 def linearized(model: A.Model, settings_, **options):
     """Exudyn's ComputeLinearizedSystem of the model (M, K, D, ...), which evaluates the drive
     laws: a law that fails there (at t = 0 before the first step, say) is the ParameterError it
-    raised, not Exudyn's wrapped error with its traceback."""
-    try:
-        return model.mbs.ComputeLinearizedSystem(settings_, **options)
-    except Exception:
-        if model.law_error() is not None:
-            raise model.law_error() from None
-        raise
+    raised, and Ctrl-C a KeyboardInterrupt, not Exudyn's wrapped error with its traceback
+    (``Sigint.call``)."""
+    return Sigint().call(model, model.mbs.ComputeLinearizedSystem, settings_, **options)
 
 
 def mass_matrix(model: A.Model) -> csc_matrix:
