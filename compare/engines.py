@@ -91,11 +91,17 @@ class ReducedEngine:
         return dataclasses.replace(default_tolerances(self.level), tau_max=self.tau_max)
 
     def check(self, case: Case) -> None:
-        """A case whose deployment would take more steps than the solver's max_steps."""
+        """A case whose deployment would take more steps than the solver's max_steps, or whose
+        post-lock peak the modal search cannot sample."""
         from ..reduced.cost import check
+        from ..reduced.levels import level
 
         tol = self._tolerances
         check(case, self.level, modes=self.modes, tau_max=tol.limit(case), max_steps=tol.max_steps)
+        if self.post_lock_periods is not None and level(self.level).equations == "derived":
+            from ..reduced.postlock import check_window
+
+            check_window(case, self.post_lock_periods)       # eq 14's modal peak search
 
     def cost(self, case: Case) -> Cost:
         from ..reduced.cost import estimate

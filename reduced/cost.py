@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import functools
 import math
+from fractions import Fraction
 
-import numpy as np
 
 from ..case import Case, ParameterError, rigid_tau_D
 from ..cost import Cost, rayleigh_frequency
@@ -41,27 +41,35 @@ STARTUP_STEPS = 50
 k >= 10, bench/bench_cost.py)."""
 
 
+def _top(a, b, c, q: float) -> float:
+    """The larger omega^2 of M = [[a, b], [b, c]] (exact Fractions), K = diag(1, q): the root of
+    det(M) w^2 - (c + a q) w + q = 0 (sum and product of the roots: no cancellation there)."""
+    det = float(a * c - b * b)              # exact first: its terms cancel to ~1/m_T for a heavy tip
+    tr = float(c) + float(a) * q
+    return (tr + math.sqrt(max(tr * tr - 4.0 * det * q, 0.0))) / (2.0 * det)
+
+
 @functools.lru_cache(maxsize=4096)      # a sweep's check and estimate ask twice per point
 def fastest_frequency(case: Case, flexible: bool = True) -> float:
-    """The highest natural frequency (in tau) of the linearised eq 3, M(theta) d'' + K d = 0, over
-    theta = 0 and pi/2 (where sin theta, the only theta in M, is extreme); the v row is struck
-    for a fixed hub (eq 9); a rigid boom (w = 0, eq 7) has only its pendulum mode, 1."""
+    """The highest natural frequency (in tau) of the linearised eq 3, M(theta) d'' + K d = 0, at
+    theta = 0 and pi/2 (where sin theta, the only theta in M, is extreme); a rigid boom (w = 0,
+    eq 7) has only its pendulum mode, 1.  M is formed from H_1..H_6 (Appendix) in exact rational
+    arithmetic: det M = (H_1 H_2 - H_3^2) / H_1^2 is ~0.019 / m_T for a heavy tip, a difference of
+    terms near 1 that floats lose (a tip 1e30 times the boom's gave a singular M).  The hub's v,
+    which has no stiffness, is eliminated (its row's Schur complement); a fixed hub has none (eq 9)."""
     if not flexible:
         return 1.0
-    H1 = case.H1
-    I_ww, I_tw, I_tv, I_vw = (33 / 140 + case.m_T) / H1, (11 / 40 + case.m_T) / H1, (0.5 + case.m_T) / H1, \
-        (3 / 8 + case.m_T) / H1
-    top = 0.0
-    for s in (0.0, 1.0):
-        if case.fixed_hub:
-            M = np.array([[1.0, -I_tw], [-I_tw, I_ww]])
-            K = np.diag([1.0, 3.0 / case.k])
-        else:
-            I_vv = (1 + case.m_T + case.m_R) / H1
-            M = np.array([[1.0, -I_tv * s, -I_tw], [-I_tv * s, I_vv, I_vw * s], [-I_tw, I_vw * s, I_ww]])
-            K = np.diag([1.0, 0.0, 3.0 / case.k])
-        top = max(top, float(np.max(np.linalg.eigvals(np.linalg.solve(M, K)).real)))
-    return math.sqrt(top)
+    m = Fraction(case.m_T)
+    H1, H2, H3, H4, H5 = Fraction(1, 3) + m, Fraction(33, 140) + m, Fraction(11, 40) + m, Fraction(1, 2) + m, \
+        Fraction(3, 8) + m
+    q = 3.0 / case.k
+    # theta, w block of M H_1 (the common factor H_1 scales M and leaves K: omega^2 = H_1 * root)
+    top = _top(H1, -H3, H2, q * 1.0) if case.fixed_hub else 0.0
+    if not case.fixed_hub:
+        H6 = 1 + m + Fraction(case.m_R)
+        for s in (0, 1):                     # minus M_dv M_vv^-1 M_vd, in M H_1 units
+            top = max(top, _top(H1 - H4 * H4 * s / H6, -H3 + H4 * H5 * s / H6, H2 - H5 * H5 * s / H6, q))
+    return math.sqrt(float(H1) * top)
 
 
 def modes_of(case: Case, modes: int | None, post_lock_periods: float | None) -> int:
@@ -97,7 +105,8 @@ def check(case: Case, level: str, *, modes: int | None, tau_max: float, max_step
     |w/L| ~ k and the rigid level answers)."""
     steps, _ = estimate(case, level, modes=modes, tau_max=tau_max, lock_factor=1.0)
     if steps > max_steps:
-        raise ParameterError(f"k = {case.k:g} is below what the {level} level integrates: lock-up would take "
-                             f"~{steps:.3g} steps (its step follows the boom's vibration, ~sqrt(3/k)), beyond its "
-                             f"max_steps = {max_steps}; the boom is rigid there to |w/L| ~ k: use the rigid "
+        raise ParameterError(f"k = {case.k:g} with m_T = {case.m_T:g} is beyond what the {level} level integrates: "
+                             f"lock-up would take ~{steps:.3g} steps (its step follows the boom's vibration, "
+                             f"{fastest_frequency(case):.3g} rad per unit tau, ~sqrt(3 m_T / k)), beyond its "
+                             f"max_steps = {max_steps}; a boom this stiff against its spring barely bends: use the rigid "
                              "level (--model rigid)")

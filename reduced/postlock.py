@@ -74,6 +74,7 @@ DEFAULT_N_MODES = None   # choose N to MODAL_TOL
 _GL_POINTS = 16      # Gauss-Legendre points per panel
 _PANEL_PHASE = 2.0   # panel width times beta_max: phi_n and exp(-beta s) resolved to round-off
 _PEAK_PPP = 8        # fine-grid points per period of the highest mode kept, for the peak search
+_PEAK_LOW = 12       # the lowest modes the peak search resolves over the whole window (_peak)
 
 
 @dataclass(frozen=True)
@@ -358,7 +359,7 @@ def _msum(t, g, h, om):
     return out
 
 
-def _peak(g, h, om, window: float, n_low: int = 12):
+def _peak(g, h, om, window: float, n_low: int = _PEAK_LOW):
     """max |M_R(t)| for t in [0, window] and where, for M_R = sum of the given sinusoids.
 
     The high modes have small amplitudes but short periods; resolving them everywhere costs
@@ -434,6 +435,26 @@ def _estimate(g, h, om, window: float, n: int) -> PeakEstimate:
     return PeakEstimate(p1, float(max(abs(d[1]), abs(d[2]))), False, p1, t1, grid)
 
 
+MAX_PEAK_SAMPLES = 10_000_000
+"""The most times the peak search may sum the modes at (a float each per mode: ~1 GB of work at 12
+modes): beyond, the modes span too many periods of the highest within the window (a tip mass
+1e30 times the boom's asked 3e15 samples, 22 PiB)."""
+
+
+def check_window(case: Case, periods: float) -> None:
+    """Refuse a post-lock window the peak search cannot sample within MAX_PEAK_SAMPLES: it resolves
+    the _PEAK_LOW lowest modes over the whole window (periods of omega_1, _PEAK_PPP points a period
+    of the highest of them; the rest only where the peak can be).  The ratio of their frequencies
+    depends on m_T and m_R alone (omega = beta^2 sqrt(H1/k)); it grows as sqrt(m_T) with a heavy tip."""
+    md = modes(case, _PEAK_LOW)
+    ratio = float(md.omega[-1]) / md.omega_1
+    needed = periods * _PEAK_PPP * ratio
+    if needed > MAX_PEAK_SAMPLES:
+        raise ParameterError(f"m_T = {case.m_T:g} (with m_R = {case.m_R:g}) spreads the locked boom's {md.n_flexible} "
+                             f"modes over omega_N / omega_1 = {ratio:.3g}: resolving the peak root moment over "
+                             f"{periods:g} periods takes ~{needed:.3g} samples, more than {MAX_PEAK_SAMPLES:.0e}")
+
+
 def post_lock(case: Case, state: LockState, *, n_modes: int | None = DEFAULT_N_MODES,
               periods: float = 2.0, n_points: int = 2001, tol: float = MODAL_TOL) -> PostLock:
     """Root bending moment after lock-up by modal superposition (memo eq 14, fig 9).
@@ -462,6 +483,7 @@ def post_lock(case: Case, state: LockState, *, n_modes: int | None = DEFAULT_N_M
     tol = real("tol", tol)
     if not tol > 0:
         raise ParameterError(f"tol must be > 0, got {tol}")
+    check_window(case, periods)
     n = N_MODES_START if n_modes is None else int(n_modes)
     while True:
         resp = response(case, state, n)
@@ -471,7 +493,9 @@ def post_lock(case: Case, state: LockState, *, n_modes: int | None = DEFAULT_N_M
         if n_modes is not None or e.error <= tol * abs(e.value) or 2 * n > N_MODES_MAX:
             break
         n *= 2
-    tau = state.tau_D + np.linspace(0.0, window, n_points)
+    # the plain sum's peak instant among the samples: the grid alone misses a peak carried by modes
+    # it does not resolve (m_R -> 0, k past the threshold), and the samples would then understate it
+    tau = state.tau_D + np.union1d(np.linspace(0.0, window, n_points), [e.t])
     info = {"n_modes": n, "omega_1": resp.modes.omega_1, "periods": periods, "M_R_peak_error": e.error,
             "extrapolated": e.extrapolated, "M_R_peak_sum": e.plain, "tau_peak": state.tau_D + e.t,
             "peak_grid_points": e.grid_points}

@@ -36,12 +36,36 @@ def test_the_fastest_frequency_is_eq_13s_flexural_one_on_a_fixed_hub():
         assert fastest_frequency(Case(k)) == pytest.approx(coupled_frequencies(Case(k))[1], rel=1e-9)
 
 
+@pytest.mark.parametrize("case", [Case(1.0, 1.0, 1.0), Case(0.1, 0.0, 0.25), Case(20.0, 5.0, 3.0)])
+def test_the_free_hubs_fastest_frequency_is_the_top_eigenvalue_of_eq_3(case):
+    """Exact arithmetic with v eliminated equals the 3x3 generalized eigenproblem of eq 3 in floats,
+    where those are well conditioned."""
+    import numpy as np
+
+    H1 = case.H1
+    I_ww, I_tw, I_tv, I_vw, I_vv = ((33 / 140 + case.m_T) / H1, (11 / 40 + case.m_T) / H1, (0.5 + case.m_T) / H1,
+                                    (3 / 8 + case.m_T) / H1, (1 + case.m_T + case.m_R) / H1)
+    top = 0.0
+    for s in (0.0, 1.0):
+        M = np.array([[1.0, -I_tv * s, -I_tw], [-I_tv * s, I_vv, I_vw * s], [-I_tw, I_vw * s, I_ww]])
+        top = max(top, np.max(np.linalg.eigvals(np.linalg.solve(M, np.diag([1.0, 0.0, 3.0 / case.k]))).real))
+    assert fastest_frequency(case) == pytest.approx(math.sqrt(top), rel=1e-10)
+
+
+def test_a_heavy_tip_makes_the_boom_stiff_in_tau_not_singular():
+    """det M ~ 0.019 / m_T: the top frequency grows as sqrt(m_T) (tau runs on the tip's slow pendulum)."""
+    f = [fastest_frequency(Case(1.0, m_T)) for m_T in (1e10, 1e20, 1e30)]
+    assert f[1] / f[0] == pytest.approx(1e5, rel=1e-6) and f[2] / f[1] == pytest.approx(1e5, rel=1e-6)
+    with pytest.raises(ParameterError, match="k = 1 with m_T = 1e.30 is beyond what the f4 level integrates"):
+        ReducedEngine("f4").check(Case(1.0, 1e30))
+
+
 @pytest.mark.parametrize("level", [lv.name for lv in levels.REGISTRY])
 def test_a_level_refuses_only_what_it_cannot_integrate(level):
     tiny = Case(1e-13)
     engine = ReducedEngine(level)
     if levels.level(level).flexible:
-        with pytest.raises(ParameterError, match=r"^k = 1e-13 is below what .* max_steps"):
+        with pytest.raises(ParameterError, match=r"^k = 1e-13 with m_T = 1 is beyond what .* max_steps"):
             engine.check(tiny)
         engine.check(Case(1e-7))            # ~5e5 steps: it runs
     else:                                   # no flexural mode: any representable k runs
@@ -99,7 +123,7 @@ def _cli(*args):
 
 
 @pytest.mark.parametrize("args,says", [
-    (["run", "--model", "linear", "--k", "3e-11"], "argument --k: k = 3e-11 is below what the linear level"),
+    (["run", "--model", "linear", "--k", "3e-11"], "argument --k: k = 3e-11 with m_T = 1 is beyond what the linear level"),
     (["run", "--model", "f3", "--k", "5e-324"], "argument --k: k must be within"),
     (["run", "--model", "f1", "--k", "1", "--m-R", "1e-200"], "argument --m-R: m_R must be within"),
     (["run", "--model", "f4", "--k", "1", "--tau-max", "1e-9"], "argument --tau-max: tau_max must be >= 1e-06"),
