@@ -26,7 +26,9 @@ import ast
 import inspect
 import math
 import numbers
+import os
 import signal
+import stat
 import sys
 import threading
 import tomllib
@@ -990,11 +992,18 @@ file is refused instead of read until memory runs out."""
 
 def read(path) -> Scenario:
     """The scenario of TOML file ``path``; a ParameterError naming it for anything that is not one."""
-    try:
-        with open(path, "rb") as f:
-            data = f.read(SCENARIO_FILE_LIMIT + 1)
+    try:    # O_NONBLOCK: a FIFO opens at once (and is refused by fstat), instead of waiting for a writer
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
     except OSError as err:
         raise ParameterError(f"cannot read scenario file {path}: {err.strerror}") from None
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        os.close(fd)
+        raise ParameterError(f"{path}: not a scenario file: not a regular file (a FIFO, a device or a folder)")
+    with open(fd, "rb") as f:
+        try:
+            data = f.read(SCENARIO_FILE_LIMIT + 1)
+        except OSError as err:
+            raise ParameterError(f"cannot read scenario file {path}: {err.strerror}") from None
     if len(data) > SCENARIO_FILE_LIMIT:
         raise ParameterError(f"{path}: not a scenario file: longer than {SCENARIO_FILE_LIMIT >> 20} MiB")
     try:

@@ -385,9 +385,21 @@ def test_a_malformed_scenario_file_is_exit_2_naming_it(tmp_path, text, message):
 
 
 def test_a_file_without_end_is_refused_not_read(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "boomdeploy", "simulate", "/dev/zero"], capture_output=True, text=True,
-                       timeout=60)
-    assert (p.returncode, p.stderr) == (2, "boomdeploy: error: /dev/zero: not a scenario file: longer than 16 MiB\n")
+    """/dev/zero was read until memory ran out; a FIFO waited for ever for a writer."""
+    import os
+
+    big = tmp_path / "big.toml"
+    with open(big, "wb") as f:
+        f.truncate(S.SCENARIO_FILE_LIMIT + 1)          # sparse: no disk used
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    for path, says in ((big, "longer than 16 MiB"), ("/dev/zero", "not a regular file"),
+                       (fifo, "not a regular file"), (tmp_path, "not a regular file")):
+        p = subprocess.run([sys.executable, "-m", "boomdeploy", "simulate", str(path)], capture_output=True,
+                           text=True, timeout=60)
+        assert (p.returncode, p.stderr) == (2, f"boomdeploy: error: {path}: not a scenario file: {says}"
+                                               + ("" if says.startswith("longer") else
+                                                  " (a FIFO, a device or a folder)") + "\n"), p.stderr
 
 
 def test_the_law_time_limit_round_trips_through_toml():
