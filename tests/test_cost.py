@@ -150,3 +150,28 @@ def test_the_cli_refuses_by_name_before_anything_runs(args, says, tmp_path):
     assert p.returncode == 2, p.stderr
     assert says in p.stderr and len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr, p.stderr
     assert not any(f.is_file() for f in tmp_path.rglob("*"))     # refused before the first point
+
+
+CORNERS = [Case(k, m_T, m_R, zeta) for k in (1e-6, 1e150) for m_T in (0.0, REPRESENTABLE[0], 1e30)
+           for m_R in (math.inf, REPRESENTABLE[0]) for zeta in (0.0, 1 - 1e-12)]
+
+
+@pytest.mark.parametrize("level", ["f4", "linear", "rigid"])
+@pytest.mark.parametrize("post_lock", [None, 1.0])
+def test_the_representable_corners_are_refused_by_name_or_run_to_a_status(level, post_lock):
+    """No case within the representable range breaks the schema, raises or warns: the engine's
+    check refuses it by name, or it runs to locked, no-lockup or failed with a reason."""
+    import warnings
+
+    from boomdeploy.compare.engines import safe_run
+
+    engine = ReducedEngine(level, post_lock_periods=post_lock)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for case in CORNERS:
+            try:
+                check_points([(engine, case)])
+            except ParameterError:
+                continue
+            r = safe_run(engine, case)
+            assert "schema" not in r.reason and "raised" not in r.reason, (case, r.reason)
