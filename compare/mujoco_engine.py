@@ -507,17 +507,22 @@ class MujocoEngine:
         return (default_hinges(case.k) if self.n is None else self.n) * 2 ** self.refinement
 
     def check(self, case: Case) -> None:
-        """A chain MuJoCo cannot read (more than MAX_HINGES hinges, refinement included)."""
+        """A chain MuJoCo cannot read (more than MAX_HINGES hinges, refinement included), or a step
+        dt beyond RK4's stability limit for it."""
         if self.hinges(case) > MAX_HINGES:
             raise ParameterError(f"the mujoco chain would have {self.hinges(case)} hinges (refinement "
                                  f"{self.refinement}), more than the {MAX_HINGES} MuJoCo's model file can nest")
+        try:
+            self.step(case)
+        except RunFailure as err:         # the run would fail on its first step: the option is wrong
+            raise ParameterError(err.reason) from None
 
     def cost(self, case: Case) -> Cost:
         """RK4 steps to LOCK_FACTOR rigid lock-up times (or tau_max), then the post-lock window."""
         from ..reduced.cost import LOCK_FACTOR
 
         self.check(case)
-        h = self.step(case)
+        h = self.step(case)     # builds the chain again: a few ms, against a run of seconds
         tau_max = case.tau_limit(TAU_LIMIT_FLOOR) if self.tau_max is None else self.tau_max
         tau = min(tau_max, LOCK_FACTOR * rigid_tau_D(case.zeta))
         if self.post_lock_periods is not None:

@@ -130,6 +130,7 @@ def _cli(*args):
     (["run", "--model", f"mujoco:n={MAX_HINGES + 1}", "--k", "1"], f"at most {MAX_HINGES}"),
     (["run", "--model", "ritz:modes=4:modes=8", "--k", "1"], "'modes' given more than once"),
     (["run", "--model", "exudyn", "--k", "5e4"], "above what the full model resolves"),
+    (["run", "--model", "mujoco:n=4:dt=0.3", "--k", "2"], "dt = 0.3 is beyond RK4's stability"),
     (["run", "--model", "mujoco", "--k", "1e-7"], "a point may take"),
     (["sweep", "--values", "2,,3", "--out", "x.csv"], "--values: an empty item"),
     (["sweep", "--values", "0.5,0.50", "--out", "x.csv"], "--values: 0.5 given more than once"),
