@@ -1,8 +1,9 @@
 """Deploy flexible space booms on reduced or full models: run, compare, sweep, simulate, certify, reproduce.
 
-Exit status: 0 done (``run``: locked), 2 bad input (a one-line message naming the parameter),
-3 ``run`` ended without lock-up, 4 ``run`` failed, 1 any other error (one line, no traceback),
-130 interrupted (Ctrl-C), 141 stdout closed early (e.g. piped into ``head``).
+Exit status: 0 done (``run``: locked; ``certify``: passed), 2 bad input (a one-line message naming
+the parameter), 3 ``run`` ended without lock-up, 4 ``run`` failed, 5 ``certify``: the engine did not
+pass, 1 any other error (one line, no traceback), 130 interrupted (Ctrl-C), 141 stdout closed early
+(e.g. piped into ``head``).
 """
 from __future__ import annotations
 
@@ -190,9 +191,9 @@ def _parser() -> argparse.ArgumentParser:
 
 
 EXIT = {"locked": 0, "no-lockup": 3, "failed": 4}
+"""``run``'s exit status by the result's status (README, "Exit status")."""
 NOT_CERTIFIED = 5
 """``certify``'s exit status when the engine does not pass (README, "Exit status")."""
-"""``run``'s exit status by the result's status (README, "Exit status")."""
 
 
 def _run(args) -> int:
@@ -500,10 +501,6 @@ def _certify(args) -> int:
     from .compare.files import check_folder
 
     check_folder("--out", args.out)     # before the runs, not after them
-    if not args.no_plots:
-        import matplotlib
-
-        matplotlib.use("Agg")          # files only: the CLI chooses the backend, the package never does
     say = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
     cert = certify(engine, cases=cases, workers=args.workers, convergence=args.convergence, progress=say,
                    allow_expensive=args.allow_expensive)

@@ -1,13 +1,14 @@
-"""History plots of a certification: a leaf the package never imports by itself; it sets no
-backend (the CLI chooses Agg)."""
+"""History plots of a certification: a leaf the package never imports by itself.  Plain
+``matplotlib.figure.Figure`` objects (no pyplot), so no backend is chosen and none needs closing."""
 from __future__ import annotations
 
-import matplotlib.pyplot as plt
+from matplotlib.figure import Figure
 
 
 def history_figure(ref, result):
     """theta, v/L and w/L of one engine result beside the reference histories."""
-    fig, axes = plt.subplots(1, 3, figsize=(11, 3.2))
+    fig = Figure(figsize=(11, 3.2))
+    axes = fig.subplots(1, 3)
     for ax, name, label in zip(axes, ("theta", "v", "w"), (r"$\theta$ [rad]", "$v/L$", "$w/L$")):
         if ref.histories is not None:
             ax.plot(ref.histories.tau, getattr(ref.histories, name), "k-", lw=2.2, alpha=0.45, label="reference")
@@ -25,4 +26,3 @@ def history_figure(ref, result):
 
 def save(fig, path) -> None:
     fig.savefig(path, dpi=90)
-    plt.close(fig)

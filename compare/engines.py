@@ -40,7 +40,8 @@ class Engine(Protocol):
     def __call__(self, case: Case) -> Deployment: ...
 
 
-def _key(name: str, options: dict, version: str | None) -> str:
+def engine_key(name: str, options: dict, version: str | None) -> str:
+    """An engine's cache key: its name, options and version as sorted JSON (every engine's ``key``)."""
     return json.dumps({"engine": name, "options": options, "version": version}, sort_keys=True)
 
 
@@ -82,7 +83,7 @@ class ReducedEngine:
         options = {"post_lock_periods": self.post_lock_periods, "tau_max": self.tau_max}
         if self.modes is not None:
             options["modes"] = self.modes
-        return _key(self.name, options, self.version)
+        return engine_key(self.name, options, self.version)
 
     @functools.cached_property
     def _tolerances(self):
@@ -154,7 +155,7 @@ class ExudynEngine:
     @property
     def key(self) -> str:
         options = {f: getattr(self, f) for f in self.__dataclass_fields__ if f != "allow_expensive"}
-        return _key(self.name, options, self.version)
+        return engine_key(self.name, options, self.version)
 
     def refined(self) -> "ExudynEngine":
         """The convergence check of certification: twice the elements and half the step, or,
@@ -209,14 +210,15 @@ class Adapter:
 
     @property
     def key(self) -> str:
-        return _key(self.name, {**self.options, "post_lock_periods": self.post_lock_periods}, self.version)
+        return engine_key(self.name, {**self.options, "post_lock_periods": self.post_lock_periods}, self.version)
 
     def __call__(self, case: Case) -> Deployment:
         extra = {} if self.post_lock_periods is None else {"post_lock_periods": self.post_lock_periods}
         return self.fn(case, **self.options, **extra)
 
 
-def _option(text: str):
+def option_value(text: str):
+    """A built-in engine option's value from its text: an int, a float, or true/false."""
     for cast in (int, float):
         try:
             return cast(text)
@@ -237,7 +239,7 @@ def get_engine(spec: str, *, post_lock_periods: float | None = None) -> Engine:
     if is_import_word(spec):
         return plugin(spec, post_lock_periods=post_lock_periods)
     name, *opts = spec.strip().split(":")
-    options = parse_options(opts, spec, _option)
+    options = parse_options(opts, spec, option_value)
     if name in BY_NAME:
         known = BY_NAME[name].options
         unknown = set(options) - set(known)

@@ -488,11 +488,11 @@ class MujocoEngine:
 
     @property
     def key(self) -> str:
-        from .engines import _key
+        from .engines import engine_key
 
         options = {"n": self.n, "dt": self.dt, "tau_max": self.tau_max, "dtau_out": self.dtau_out,
                    "post_lock_periods": self.post_lock_periods, "refinement": self.refinement}
-        return _key(self.name, options, self.version)
+        return engine_key(self.name, options, self.version)
 
     def refined(self) -> "MujocoEngine":
         """Twice the hinges (n, or the default's refinement); the step a quarter (the chain's top

@@ -33,10 +33,10 @@ from ..words import GROUP, check_word, entry_points, is_import_word  # noqa: F40
 
 
 def _value(text: str):
-    from .engines import _option
+    from .engines import option_value
 
     try:
-        return _option(text)
+        return option_value(text)
     except ParameterError:
         return text           # plug-in options may be words (a solver's name)
 

@@ -68,9 +68,9 @@ class ReferenceEngine:
 
     @property
     def key(self) -> str:
-        from .engines import _key, build_version
+        from .engines import build_version, engine_key
 
-        return _key(self.name, {"post_lock_periods": self.post_lock_periods, "history_points": HISTORY_POINTS},
+        return engine_key(self.name, {"post_lock_periods": self.post_lock_periods, "history_points": HISTORY_POINTS},
                     build_version("exudyn", stamp()["exudyn"]))
 
     def __call__(self, case: Case) -> Deployment:

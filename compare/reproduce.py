@@ -38,7 +38,7 @@ from .engines import ExudynEngine, ReducedEngine, safe_run
 from .files import atomic_write, write_table
 from .progress import Progress
 from ..cost import check_workers
-from .sweep import Point, _kill_workers, start_pool, sweep
+from .sweep import Point, kill_workers, start_pool, sweep
 from . import figures, manifest, reference
 
 INF = math.inf
@@ -115,7 +115,7 @@ class Run:
             if kind is None:
                 self._pool.shutdown()
             else:
-                _kill_workers(self._pool)
+                kill_workers(self._pool)
             self._pool = None
 
     def sweep(self, engines, cases):

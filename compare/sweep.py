@@ -122,7 +122,7 @@ def start_pool(workers: int) -> ProcessPoolExecutor:
                 interrupted = True
             signal.pthread_sigmask(signal.SIG_SETMASK, old)
     if interrupted:
-        _kill_workers(pool)
+        kill_workers(pool)
         raise KeyboardInterrupt
     return pool
 
@@ -135,12 +135,12 @@ def owned_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     try:
         yield pool
     except BaseException:
-        _kill_workers(pool)
+        kill_workers(pool)
         raise
     pool.shutdown()
 
 
-def _kill_workers(pool: ProcessPoolExecutor) -> None:
+def kill_workers(pool: ProcessPoolExecutor) -> None:
     """End a pool at once: kill its workers (shutdown would wait for their chunks; Python 3.14
     has ProcessPoolExecutor.kill_workers for this), then drop the queued chunks."""
     for proc in list((pool._processes or {}).values()):

@@ -190,7 +190,7 @@ def _betas(mu_R, mu_T, n, step=0.01):
     return np.array(roots[:n])
 
 
-def _quadrature(b_max):
+def quadrature(b_max):
     """Composite Gauss-Legendre nodes/weights on [0, 1], panels fine enough for b_max."""
     n_pan = max(8, int(math.ceil(b_max / _PANEL_PHASE)))
     x, w = np.polynomial.legendre.leggauss(_GL_POINTS)
@@ -274,7 +274,7 @@ def _shapes(m_R: float, m_T: float, n_modes: int):
         coef = np.vstack([[1.0, 0.0, 0.0, 0.0], coef])   # cos(0 s) = 1: uniform translation
     n_rigid = 0 if case.fixed_hub else 1
     raw = Modes(case, b, np.zeros_like(b), coef, n_rigid)
-    s_q, w_q = _quadrature(b[-1])
+    s_q, w_q = quadrature(b[-1])
     phi_q, phi_0, phi_1 = raw.shape(s_q), raw.shape(0.0)[:, 0], raw.shape(1.0)[:, 0]
     norm = np.sqrt(raw.inner(phi_q, phi_0, phi_1, phi_q, phi_0, phi_1, w_q))
     sign = np.where(phi_1 < 0.0, -1.0, 1.0)
@@ -330,7 +330,7 @@ def response(case: Case, state: LockState, n_modes: int) -> ModalResponse:
         raise ParameterError("a fixed hub (m_R = inf) needs v = v_dot = 0 at lock-up, "
                              f"got v={state.v}, v_dot={state.v_dot}")
     md = modes(case, n_modes)
-    s_q, w_q = _quadrature(md.beta[-1])
+    s_q, w_q = quadrature(md.beta[-1])
     phi_q, phi_0, phi_1 = md.shape(s_q), md.shape(0.0)[:, 0], md.shape(1.0)[:, 0]
     W, V = state.displacement, state.velocity
     a = md.inner(phi_q, phi_0, phi_1, W(s_q), W(0.0), W(1.0), w_q)

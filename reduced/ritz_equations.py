@@ -104,7 +104,7 @@ class Basis:
 @lru_cache(maxsize=64)
 def basis(m_T: float, n_modes: int, n_g: int | None = None) -> Basis:
     """psi_i = -W_i' of the first N clamped-free modes with tip mass m_T (reduced/postlock.py)."""
-    from .postlock import _quadrature, modes
+    from .postlock import quadrature, modes
 
     n_modes = int(n_modes)
     if n_modes < 1:
@@ -113,7 +113,7 @@ def basis(m_T: float, n_modes: int, n_g: int | None = None) -> Basis:
     md = modes(Case(1.0, m_T=m_T), n_modes)        # k only scales the frequencies
     s, w, C = _gauss(n_g)
     psi = -md.derivative(s, 1).T
-    sq, wq = _quadrature(md.beta[-1])               # fine composite rule for the exact stiffness
+    sq, wq = quadrature(md.beta[-1])               # fine composite rule for the exact stiffness
     d2 = md.derivative(sq, 2)
     K = (d2 * wq) @ d2.T
     return Basis(n_modes, s, w, C, psi, K, -md.derivative(0.0, 2)[:, 0])
