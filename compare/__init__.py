@@ -7,23 +7,27 @@
 (the reference); ``sweep`` runs many points with a cache, a process pool or a Dask cluster;
 ``certify.certify`` judges an engine against the reference table (compare/reference.py).  Every
 engine's result passes the result schema (compare/schema.py, docs/schema.md).
-The matching of histories (compare/match.py, scipy.interpolate) is loaded on first use, so a
-single run through an engine does not pay for it.
+The names below but ``sweep`` are loaded on first use (as in boomdeploy.reduced), so a single run
+through an engine does not pay for the matching of histories (compare/match.py, scipy.interpolate).
 """
 from __future__ import annotations
 
+import importlib
 from typing import TYPE_CHECKING
 
-from ..case import Case
-from ..result import Deployment
-from .engines import Adapter, Engine, ExudynEngine, ReducedEngine, get_engine, safe_run
-from .files import write_table
-from .sweep import SweepResult, sweep
-
 if TYPE_CHECKING:
+    from ..case import Case
+    from ..result import Deployment
+    from .engines import Engine
     from .match import PairErrors
 
-_MATCH = ("matched", "pair_errors", "resample", "PairErrors", "to_frame")
+# sweep is also the name of its submodule, and importing a submodule sets the package's attribute to
+# the module: bound here, once, the function wins whoever imports compare.sweep later
+from .sweep import SweepResult, sweep  # noqa: E402
+
+_LAZY = {"Engine": ".engines", "ReducedEngine": ".engines", "ExudynEngine": ".engines", "Adapter": ".engines",
+         "get_engine": ".engines", "safe_run": ".engines", "write_table": ".files", "matched": ".match",
+         "pair_errors": ".match", "resample": ".match", "PairErrors": ".match", "to_frame": ".match"}
 
 __all__ = ["Engine", "ReducedEngine", "ExudynEngine", "Adapter", "get_engine", "safe_run", "compare_case",
            "matched", "pair_errors", "PairErrors", "resample", "sweep", "SweepResult", "write_table", "to_frame"]
@@ -32,6 +36,7 @@ __all__ = ["Engine", "ReducedEngine", "ExudynEngine", "Adapter", "get_engine", "
 def compare_case(case: Case, engines: list[Engine]) -> tuple[list[Deployment], list[PairErrors]]:
     """Run ``case`` on every engine (each result checked against the schema); the errors of each
     engine against the first one (``to_frame(rows)`` makes a DataFrame of them)."""
+    from .engines import safe_run
     from .match import pair_errors
 
     results = [safe_run(e, case) for e in engines]
@@ -39,8 +44,10 @@ def compare_case(case: Case, engines: list[Engine]) -> tuple[list[Deployment], l
 
 
 def __getattr__(name: str):
-    if name in _MATCH:
-        from . import match
-
-        return getattr(match, name)
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name], __name__), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
