@@ -1,13 +1,14 @@
 # Two commands do all the set-up on a fresh machine:
 #   make run    the main job: boomdeploy reproduce into out/ (creates .venv on first use)
-#   make test   the test suite (creates .venv and installs Chromium on first use); .ci/run calls exactly this
+#   make test   the test suite on both cores (creates .venv and installs Chromium on first use); .ci/run calls exactly this
+#   make test-fast  everything but the tests marked slow, for the edit-test loop (about a minute)
 # and one for the documentation:
 #   make site   the documentation site into site/ (docs/build_site.py; open site/index.html)
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 
-.PHONY: run test site chromium clean
+.PHONY: run test test-fast site chromium clean
 
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,8 +27,13 @@ chromium:
 run: $(BIN)/.installed
 	$(BIN)/boomdeploy reproduce --out out
 
+# two workers (the machine's cores); a test file stays on one worker (--dist loadfile), because the
+# site's test builds into one fixed folder and a module's fixtures are built once
 test: $(BIN)/.installed chromium
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n 2 --dist loadfile
+
+test-fast: $(BIN)/.installed
+	$(BIN)/python -m pytest -n 2 --dist loadfile -m "not slow"
 
 site: $(BIN)/.installed chromium
 	$(BIN)/python docs/build_site.py --check

@@ -62,6 +62,7 @@ def test_shipped_bars_are_the_ladder_rules():
 
 
 @pytest.mark.parametrize("ref", [r for r in REFERENCE if r.case.zeta > 0], ids=lambda r: r.name)
+@pytest.mark.slow
 def test_damped_defaults_are_converged_and_their_bars_bound_the_error(ref):
     """Issue 11: with no discretisation given, within 1e-3 in tau_D and 2e-3 in w_lock of the
     converged value (up to the reference's own bar), and the stated bars cover the difference."""
@@ -79,6 +80,7 @@ UNDAMPED = ("fixed-mT1-k0.1-z0", "fixed-mT1-k3-z0", "free-mR1-mT1-k1-z0")   # a 
 
 
 @pytest.mark.parametrize("ref", [r for r in REFERENCE if r.name in UNDAMPED], ids=lambda r: r.name)
+@pytest.mark.slow
 def test_undamped_defaults_are_within_target_or_say_so(ref):
     d = deploy(ref.case)
     assert d.locked
@@ -101,6 +103,7 @@ def test_fixed_discretisation_has_a_companion_and_no_estimate_has_none():
     assert one.errors is None and one.tau_D == d.tau_D
 
 
+@pytest.mark.slow
 def test_refinement_stops_at_the_mesh_limit_with_a_warning():
     d = deploy(Case(k=0.3, zeta=0.02), tol=Accuracy(tau_D=1e-12, w_lock=1e-12, max_n_el=64))
     assert d.info["n_el"] == 64
@@ -176,6 +179,7 @@ def test_momentum_formula_is_the_derivations():
         assert y_momentum(case, y) == pytest.approx(float(P(*y)), rel=1e-12, abs=1e-12)
 
 
+@pytest.mark.slow
 def test_answers_at_large_k_do_not_depend_on_the_axial_stiffness():
     """At k = 100 the former fixed EA L^2/EI = 1e5 gave tau_D = 0.700 against 0.804 with 1e7-1e8;
     with the scaled one (k / 3e-6), 10x more moves the default answer by less than its error bars."""

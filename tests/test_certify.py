@@ -35,6 +35,7 @@ def nan_engine(case):
     return dataclasses.replace(exact_rigid(case), w_lock=math.nan)
 
 
+@pytest.mark.slow
 def test_mujoco_passes_against_the_exudyn_model(reference, tmp_path):
     """Agreement between models: the MuJoCo chain at N = 12 inside the Exudyn stand-in's bars."""
     cert = C.certify(get_engine("mujoco:n=12"), reference=reference[:1], workers=1, convergence=1)
@@ -94,6 +95,7 @@ def test_a_case_the_engine_does_not_lock_up_on_fails_on_its_status(reference):
     assert case.status is Status.NO_LOCKUP and "status no-lockup, the reference is locked" in case.problems[0]
 
 
+@pytest.mark.slow
 def test_a_reduced_level_on_the_project_reference_table(tmp_path):
     """The memo's f4 level on every case of the shipped table (cheap): below the threshold, damped,
     it is within the rule in tau_D; where the boom bends far (k >= 10) it is not."""
@@ -123,6 +125,7 @@ def test_a_reduced_level_on_the_project_reference_table(tmp_path):
     assert "max \\|theta - theta_ref\\|" in text and " %" in text     # the share of the allowance used
 
 
+@pytest.mark.slow
 def test_the_project_table_judges_what_the_reference_can_give():
     """Two cheap rows of the project's reference table on the default MuJoCo engine: an undamped
     case's theta_dot_lock is not judged (the reference cannot give it converged), and the fragile

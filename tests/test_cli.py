@@ -116,6 +116,7 @@ def test_help_and_argument_errors_import_no_numerics(args):
     assert not loaded & set(HEAVY), sorted(loaded & set(HEAVY))
 
 
+@pytest.mark.slow
 def test_run_f4_imports_only_what_it_uses():
     loaded = modules_after("run", "--model", "f4", "--k", "1")
     assert "numba" in loaded and "scipy.integrate" in loaded          # the compiled DOP853 and its tables

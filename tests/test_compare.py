@@ -143,6 +143,7 @@ def test_pool_gives_the_serial_numbers():
     assert sweep_numbers(pool) == sweep_numbers(serial)
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_pool_numbers():
     distributed = pytest.importorskip("distributed")
     engines = [get_engine("f4"), Adapter("toy", exact_rigid, "1")]

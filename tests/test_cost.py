@@ -73,6 +73,7 @@ def test_a_level_refuses_only_what_it_cannot_integrate(level):
             engine.check(Case(k))
 
 
+@pytest.mark.slow
 def test_a_point_and_a_command_over_their_budgets_are_refused_and_allow_expensive_lifts_both():
     slow = ReducedEngine("ritz", modes=32)
     assert slow.cost(Case(1e-3)).seconds > POINT_BUDGET
@@ -145,6 +146,7 @@ def _cli(*args):
     (["certify", "f4", "--workers", "1000000"], "argument --workers: must be at most"),
     (["reproduce", "--workers", "0"], "argument --workers: must be a whole number >= 1"),
 ])
+@pytest.mark.slow
 def test_the_cli_refuses_by_name_before_anything_runs(args, says, tmp_path):
     p = subprocess.run([sys.executable, "-m", "boomdeploy", *args], capture_output=True, text=True, timeout=120,
                        cwd=tmp_path)
@@ -159,6 +161,7 @@ CORNERS = [Case(k, m_T, m_R, zeta) for k in (1e-6, 1e150) for m_T in (0.0, REPRE
 
 @pytest.mark.parametrize("level", ["f4", "linear", "rigid"])
 @pytest.mark.parametrize("post_lock", [None, 1.0])
+@pytest.mark.slow
 def test_the_representable_corners_are_refused_by_name_or_run_to_a_status(level, post_lock):
     """No case within the representable range breaks the schema, raises or warns: the engine's
     check refuses it by name, or it runs to locked, no-lockup or failed with a reason."""

@@ -17,6 +17,7 @@ def zero(expr):
     return sp.simplify(sp.expand(expr)) == 0
 
 
+@pytest.mark.slow
 def test_generated_module_is_what_the_derivation_writes():
     assert D.GENERATED.read_text() == D.generate_source()
 

@@ -60,6 +60,7 @@ def workdirs(tmp_path_factory):
 
 
 @pytest.mark.parametrize("path,examples", _items())
+@pytest.mark.slow
 def test_code_block_runs(path, examples, workdirs, monkeypatch):
     monkeypatch.chdir(workdirs[path])
     for example in examples:

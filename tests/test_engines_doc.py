@@ -42,6 +42,7 @@ def small_reference():
                  and r.case.k <= 3 and r.post_lock_periods is not None)[:1]
 
 
+@pytest.mark.slow
 def test_the_tutorial_runs_as_written(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     monkeypatch.syspath_prepend(str(tmp_path))

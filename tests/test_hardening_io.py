@@ -72,6 +72,7 @@ if os.geteuid() == 0:               # mknod needs CAP_MKNOD
         lambda p: (p.unlink(), os.mknod(p, stat.S_IFCHR | 0o600, os.makedev(1, 5))), "a character device")
 
 
+@pytest.mark.slow
 def test_cache_entries_that_are_no_regular_file_are_moved_aside_and_computed_again(tmp_path):
     """Each kind in one sweep (one point each): none is read (a FIFO or /dev/zero hung for ever),
     each is a one-line warning naming its path and what it is, moved to KEY.bad (without
@@ -149,6 +150,7 @@ def _cache_kind(tmp_path: Path, kind: str) -> Path:
 
 
 @pytest.mark.parametrize("kind", ["fifo", "regular file", "symlink to /dev/zero", "dangling symlink", "below a file"])
+@pytest.mark.slow
 def test_a_cache_folder_that_is_no_folder_is_refused_at_once(kind, tmp_path):
     cache = _cache_kind(tmp_path, kind)
     code, stdout, err = cli("sweep", "--models", "f4", "--values", "0.5", "--cache", str(cache), "--out",
@@ -205,6 +207,7 @@ def test_a_malformed_scheduler_address_is_bad_input_checked_first(address, tmp_p
     assert stdout == "" and not (tmp_path / "c").exists()        # before anything was made
 
 
+@pytest.mark.slow
 def test_an_unreachable_scheduler_is_one_line_naming_it(tmp_path):
     with socket.socket() as s:          # a port nobody listens on
         s.bind(("127.0.0.1", 0))
@@ -216,6 +219,7 @@ def test_an_unreachable_scheduler_is_one_line_naming_it(tmp_path):
     assert "Traceback" not in err and "nothing was computed" in err
 
 
+@pytest.mark.slow
 def test_a_scheduler_with_no_worker_is_said_at_once_then_the_sweep_stops(cluster, tmp_path):
     p = dask_sweep(tmp_path, cluster.scheduler_address)
     stdout, err = p.communicate(timeout=TIMEOUT)
@@ -245,6 +249,7 @@ def _wait_for_points(p, tmp_path, n):
 VALUES = ",".join(f"{0.1 * i:g}" for i in range(1, 13))     # 12 points of 0.4 s
 
 
+@pytest.mark.slow
 def test_workers_gone_mid_sweep_is_said_the_sweep_stops_and_resumes_from_the_cache(cluster, tmp_path):
     cluster.scale(1)
     p = dask_sweep(tmp_path, cluster.scheduler_address, VALUES, "test_hardening_io:slow_f4")
@@ -264,6 +269,7 @@ def test_workers_gone_mid_sweep_is_said_the_sweep_stops_and_resumes_from_the_cac
     assert code == 0 and f"12 points ({12 - done} computed, {done} from the cache)" in stdout, err
 
 
+@pytest.mark.slow
 def test_a_scheduler_gone_mid_sweep_stops_it_in_one_line(cluster, tmp_path):
     cluster.scale(1)
     p = dask_sweep(tmp_path, cluster.scheduler_address, VALUES, "test_hardening_io:slow_f4")
@@ -305,6 +311,7 @@ COMPARE_CASES = [
 
 
 @pytest.mark.parametrize("args", COMPARE_CASES)
+@pytest.mark.slow
 def test_compare_prints_its_table_first_and_the_rest_only_with_json(args, tmp_path):
     code, table, err = cli("compare", *args, "--out", str(tmp_path / "e.csv"))
     assert code == 0, err
@@ -402,6 +409,7 @@ def test_a_pool_has_no_more_processes_than_chunks(monkeypatch):
     assert [r["k"] for r in result.rows] == [0.1, 0.2, 0.3, 0.4]
 
 
+@pytest.mark.slow
 def test_a_scheduler_that_stops_answering_stops_the_sweep_in_one_line(tmp_path):
     """A `dask scheduler` process stopped (SIGSTOP) keeps its connection open and answers nothing:
     the sweep's next look at its workers waits for dask's connect time-out, not for ever."""

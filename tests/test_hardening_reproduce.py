@@ -187,6 +187,7 @@ def test_every_erratum_a_cause_cites_is_in_errata_md():
     assert cited and cited <= listed
 
 
+@pytest.mark.slow
 def test_every_non_agreeing_claim_of_reproduce_says_whose_fault_in_the_index(reproduce_quick):
     claims = table_rows(reproduce_quick / "claims.csv")
     index = (reproduce_quick / "index.md").read_text()
@@ -319,6 +320,7 @@ def monkeypatch_module():
         yield mp
 
 
+@pytest.mark.slow
 def test_every_figure_of_reproduce_labels_its_lines_keeps_its_legend_off_data(drawings):
     from tests.test_reproduce import FIGURES
 

@@ -131,6 +131,7 @@ def test_extreme_parameters_are_refused_by_name(make, message):
      r"hub\.inertia = 1e-17 is round-off next to the booms' inertia about the hub, ~1: it must be at least 2\.22e-13"),
     ({'kind__"fixed"': 'kind = "free"\nmass = 1e-38\ninertia = 1e-38'}, r"hub\.inertia = 1e-38 is round-off"),
 ])
+@pytest.mark.slow
 def test_extreme_inputs_from_the_cli_are_one_line_errors_without_warnings(tmp_path, replace, message):
     refused(tmp_path, toml(**replace), message)
 
@@ -230,6 +231,7 @@ def wait_for(p, mark, seconds=60):
 
 
 @pytest.mark.parametrize("phase, text", PHASES, ids=[f"{p}-{i}" for i, (p, _) in enumerate(PHASES)])
+@pytest.mark.slow
 def test_ctrl_c_in_a_slow_law_ends_the_run_wherever_it_is(tmp_path, phase, text):
     """A real SIGINT while the law sleeps in that phase: exit 130 and the one line, within seconds
     (the law sleeps 60 s; the time limit, 5 s by default, is not what ends it), nothing left."""
@@ -253,6 +255,7 @@ def test_ctrl_c_in_a_slow_law_ends_the_run_wherever_it_is(tmp_path, phase, text)
 @pytest.mark.parametrize("phase, text", [(p, t.replace("[solver]\n", "[solver]\nlaw_time_limit = 0.5\n"))
                                          for p, t in PHASES[:-1]],
                          ids=[f"{p}-{i}" for i, (p, _) in enumerate(PHASES[:-1])])
+@pytest.mark.slow
 def test_a_law_past_its_time_limit_is_a_one_line_error_naming_it(tmp_path, phase, text):
     p, mark = harness(tmp_path, phase, text)
     try:

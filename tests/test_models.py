@@ -265,6 +265,7 @@ def test_newton_tolerance_is_converged(k, monkeypatch):
 
 
 @pytest.mark.parametrize("m_R", [math.inf, 1.0])
+@pytest.mark.slow
 def test_locked_frequency_is_the_beam_modes_on_fine_meshes_too(m_R):
     """The unit of the post-lock window: the first flexible frequency of the locked boom, equal to
     eq 14's first mode (reduced/postlock.py), on every mesh.  The free hub's rigid translation

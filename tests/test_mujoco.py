@@ -36,6 +36,7 @@ def exudyn_fine():
 
 
 @pytest.mark.parametrize("case", [FREE, FIXED], ids=["free hub", "fixed hub"])
+@pytest.mark.slow
 def test_converges_at_second_order_to_the_exudyn_model(case, exudyn_fine):
     ref = exudyn_fine[case]
     runs = {n: MujocoEngine(n=n, post_lock_periods=1)(case) for n in (5, 10, 20)}
@@ -103,6 +104,7 @@ def test_engine_words_and_options():
 FOLDING = Case(10.0, zeta=0.02)      # the reference table's fixed-mT1-k10-z0.02: w_lock ~ 0.64, the boom folds
 
 
+@pytest.mark.slow
 def test_at_large_k_the_chain_converges_at_second_order_once_the_root_layer_is_resolved():
     """At k = 10 the root spring's moment k pi/2 bends a layer at the root: from N = 20 on the tip
     deflection converges at order ~2 (N = 20, 40, 60, unevenly spaced: p solves d1/d2), and the

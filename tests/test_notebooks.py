@@ -54,6 +54,7 @@ def test_kernel_is_this_interpreter(tmp_path):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+@pytest.mark.slow
 def test_notebook_runs(path, executed_notebooks):
     run = executed_notebooks[path.name]
     assert run.error is None, f"{path.name} failed:\n{run.error}"

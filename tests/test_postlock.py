@@ -215,6 +215,7 @@ def test_peak_converges_like_one_over_n():
 @pytest.mark.parametrize("case, state", [
     (Case(k=0.1, m_T=1.0), "rigid"), (Case(k=0.2, m_T=2.0), "flexible"), (Case(k=0.5, m_T=5.0), "flexible"),
     (Case(k=0.1, m_T=1.0, m_R=1.0), "flexible"), (Case(k=1.0, m_T=0.25, m_R=0.5), "flexible")])
+@pytest.mark.slow
 def test_default_modes_meet_the_tolerance_against_many_modes(case, state):
     """Without n_modes the peak is within MODAL_TOL of the converged one (the Richardson value of
     the 320- and 640-mode sums where the sequence is monotone, else the 640-mode sum), and its

@@ -105,6 +105,7 @@ def cached_rows(folder: Path) -> list[dict]:
     ["compare", "--models", f"f4,{SLOW_POINT}", "--k", "1"],
     ["sweep", "--models", SLOW_POINT, "--values", "1", "--post-lock", "5", "--no-progress"],
 ], ids=["run", "compare", "sweep-one-point"])
+@pytest.mark.slow
 def test_ctrl_c_in_process_is_an_interrupt_not_a_failure(command, tmp_path):
     extra = ["--cache", str(tmp_path / "c"), "--out", str(tmp_path / "p.csv")] if command[0] == "sweep" else []
     p = start(*command, *extra)
@@ -119,6 +120,7 @@ def test_ctrl_c_in_process_is_an_interrupt_not_a_failure(command, tmp_path):
     assert not list(tmp_path.glob("c/*.json"))           # no point recorded
 
 
+@pytest.mark.slow
 def test_ctrl_c_on_a_pool_sweep_ends_at_once_and_keeps_the_finished_points(tmp_path):
     cache = tmp_path / "c"
     p = start("sweep", "--models", POOL_POINTS, "--logspace", "0.5", "5", "8", "--workers", "2",
@@ -152,6 +154,7 @@ def test_ctrl_c_on_a_pool_certification_ends_at_once_and_says_no_report(tmp_path
     wait_for(lambda: not group(p), timeout=5, what="the workers to end")
 
 
+@pytest.mark.slow
 def test_ctrl_c_ends_a_compiled_reduced_solve_at_once():
     """`run --model ritz` with many modes spends its time in numba's compiled loop, which never
     returns to Python: a KeyboardInterrupt waited for the solve's end (a new user's --modes 100 ran
@@ -164,6 +167,7 @@ def test_ctrl_c_ends_a_compiled_reduced_solve_at_once():
     assert "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_a_second_ctrl_c_ends_at_once(tmp_path):
     p = start("sweep", "--models", SLOW_POINT, "--logspace", "0.5", "5", "4", "--workers", "2",
               "--cache", str(tmp_path / "c"), "--out", str(tmp_path / "p.csv"), "--no-progress")
@@ -176,6 +180,7 @@ def test_a_second_ctrl_c_ends_at_once(tmp_path):
     wait_for(lambda: not group(p), timeout=5, what="the workers to end")
 
 
+@pytest.mark.slow
 def test_ctrl_c_in_reproduce_keeps_the_cache_clean(tmp_path):
     cache = tmp_path / "o" / "cache"
     p = start("reproduce", "--quick", "--workers", "1", "--no-progress", "--out", str(tmp_path / "o"))
@@ -339,6 +344,7 @@ def test_an_os_error_names_the_file_not_its_temporary(tmp_path, monkeypatch):
 # ----------------------------------------------------------------------------- 4. no orphans
 
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
+@pytest.mark.slow
 def test_pool_workers_end_with_their_parent(sig, tmp_path):
     p = start("sweep", "--models", SLOW_POINT, "--logspace", "0.5", "5", "4", "--workers", "2",
               "--cache", str(tmp_path / "c"), "--out", str(tmp_path / "p.csv"), "--no-progress")
@@ -356,6 +362,7 @@ def test_pool_workers_end_with_their_parent(sig, tmp_path):
         cleanup(p)
 
 
+@pytest.mark.slow
 def test_sigkill_during_a_sweep_then_resume_gives_the_clean_rows(tmp_path):
     def args(cache, out):
         return ("sweep", "--models", QUICK_POINTS, "--logspace", "0.1", "3", "16", "--workers", "2", "--cache",

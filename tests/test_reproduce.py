@@ -29,6 +29,7 @@ def out(reproduce_quick):
     return reproduce_quick
 
 
+@pytest.mark.slow
 def test_every_figure_and_table_is_written_and_linked(out):
     index = (out / "index.md").read_text()
     for name in FIGURES:
@@ -90,6 +91,7 @@ def test_rerun_reads_the_cache(out, capsys):
     assert (out / manifest.NAME).exists()
 
 
+@pytest.mark.slow
 def test_unchanged_rerun_checks_hashes_only(out, capsys):
     """With the manifest of a finished run of the same plan, source and libraries, and every file
     unchanged, a rerun imports no numerical library and rewrites nothing; a missing output makes

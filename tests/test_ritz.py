@@ -206,6 +206,7 @@ def test_registry_is_light():
 
 
 @pytest.mark.parametrize("k,tol", [(0.3, 1.3e-3), (2.0, 3e-4), (6.0, 3e-4)])
+@pytest.mark.slow
 def test_default_modes_meet_the_stated_accuracy(k, tol):
     """ritz.default_modes against N = 16 (damped): within 7.4e-4 / 1.2e-3 (tau_D / w_lock) at
     k = 0.3 with N = 2, within 3e-4 for 0.3 < k <= 10 (measured, docs/ritz.md)."""

@@ -438,6 +438,7 @@ def test_verlet_keeps_momenta_to_round_off_through_every_lock_up():
         assert np.max(np.abs(s[q])) < 1e-12 * scale, q
 
 
+@pytest.mark.slow
 def test_verlet_energy_error_is_bounded_and_second_order():
     """Without dampers, kinetic + strain (the cable's own Gauss rules) + spring + root-pin energy -
     the torque drive's work, until the first lock-up: with velocity Verlet its error has no drift
@@ -456,6 +457,7 @@ def test_verlet_energy_error_is_bounded_and_second_order():
     assert err[1] < 0.35 * err[0] and err[0] < 1e-3
 
 
+@pytest.mark.slow
 def test_verlet_agrees_with_generalized_alpha_on_the_memos_case():
     """The memo's half model on a fixed hub (k = 1, m_T = 1, zeta = 0.02, n_el = 4): lock-up time
     and tip deflection with the root pin a spring and velocity Verlet against the implicit model

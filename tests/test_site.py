@@ -33,6 +33,7 @@ def checks(site):
     return {c.page: c for c in build_site.check_in_browser(site, site / "screenshot.png")}
 
 
+@pytest.mark.slow
 def test_the_site_has_every_part(site):
     pages = {p.relative_to(site).as_posix() for p in site.rglob("*.html")}
     notebooks = {f"notebooks/{p.stem}.html" for p in load_build_site().NOTEBOOKS}
@@ -45,12 +46,14 @@ def test_the_site_has_every_part(site):
         "Deploy <code>case</code> on one reduced level" in (site / "api" / "reduced.html").read_text()
 
 
+@pytest.mark.slow
 def test_every_page_loads_with_its_images(checks):
     assert len(checks) >= 20
     bad = {p: (c.status, c.broken) for p, c in checks.items() if c.status != 200 or c.broken}
     assert not bad, bad
 
 
+@pytest.mark.slow
 def test_the_gallery_shows_every_figure_of_the_run(checks, reproduce_quick):
     figures = list(reproduce_quick.glob("*.png"))
     assert checks["gallery/index.html"].images == len(figures) >= 16
