@@ -84,6 +84,13 @@ theta = (pi/2)(1 - cos tau) ~ 8e-13 from rest, and a shorter run's states and ti
 round-off of the start (tau_max = 1e-300 gave histories of repeated zero times)."""
 
 
+M_T_MAX = 1e8
+"""The heaviest tip, over the boom's mass: the deployment mass matrix's determinant is
+(H_1 H_2 - H_3^2) / H_1^2 ~ 0.019 / m_T of its entries (memo Appendix), so beyond 1e8 fewer than
+8 of double precision's 16 digits are left in it (ritz and rigid at m_T = 6e153 reported a
+singular matrix or a blow-up)."""
+
+
 def check_tau_max(name: str, value) -> float:
     """A no-lock-up limit: a finite number >= TAU_MAX_MIN, else a ParameterError naming it."""
     x = positive(name, value)
@@ -110,7 +117,12 @@ class Case:
 
     def __post_init__(self):
         object.__setattr__(self, "k", representable("k", positive("k", self.k)))
-        object.__setattr__(self, "m_T", representable("m_T", nonnegative("m_T", self.m_T), zero=True))
+        m_T = representable("m_T", nonnegative("m_T", self.m_T), zero=True)
+        if m_T > M_T_MAX:
+            raise ParameterError(f"m_T must be at most {M_T_MAX:g}: the mass matrix's determinant is ~0.019 / m_T "
+                                 "of its entries, and beyond it fewer than 8 of double precision's digits are left, "
+                                 f"got {m_T:g}")
+        object.__setattr__(self, "m_T", m_T)
         m_R = positive("m_R", self.m_R, allow_inf=True)
         object.__setattr__(self, "m_R", m_R if math.isinf(m_R) else representable("m_R", m_R))
         zeta = nonnegative("zeta", self.zeta)

@@ -75,8 +75,25 @@ def _add_quiet(p: argparse.ArgumentParser) -> None:
                    help="no progress display (default: on stderr, the stage, runs done of all, time left)")
 
 
+class _Once(argparse._StoreAction):
+    """An option's value, given once: a second ``--k 2`` after ``--k 1`` is a slip, not a choice."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        given = namespace.__dict__.setdefault("_given_once", set())
+        if self.dest in given:
+            parser.error(f"argument {option_string}: given more than once")
+        given.add(self.dest)
+        super().__call__(parser, namespace, values, option_string)
+
+
 class _Parser(argparse.ArgumentParser):
-    """argparse with a one-line error (no usage block): scripts read the last line."""
+    """argparse with a one-line error (no usage block): scripts read the last line; every option
+    that takes a value takes it once."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.register("action", None, _Once)
+        self.register("action", "store", _Once)
 
     def error(self, message):
         self.exit(2, f"boomdeploy: error: {message}\n")
@@ -87,7 +104,7 @@ ENGINE_WORDS = ("comma-separated engine words: levels, ritz[:modes=N], exudyn[:n
 POST_LOCK = ("also solve the post-lock-up vibration for this many periods of its first mode (default: none, "
              "deployment only)")
 FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta"}
-NAMED = {**FLAGS, "tau_max": "--tau-max", "post_lock_periods": "--post-lock"}
+NAMED = {**FLAGS, "tau_max": "--tau-max", "post_lock_periods": "--post-lock", "dtau": "--dtau"}
 """The option an error names by the parameter its message begins with."""
 
 
@@ -358,7 +375,13 @@ def _engines(text: str, post_lock, allow_expensive: bool = False):
     from .compare import get_engine
     from .compare.engines import ExudynEngine
 
-    engines = [get_engine(w, post_lock_periods=post_lock) for w in _items(text, "--models")]
+    words = _items(text, "--models")
+    engines = [get_engine(w, post_lock_periods=post_lock) for w in words]
+    seen = {}
+    for w, e in zip(words, engines):        # ritz:modes=2 and ritz:modes=02: one engine twice
+        if e.key in seen:
+            raise ParameterError(f"--models: {seen[e.key]!r} and {w!r} are the same engine")
+        seen[e.key] = w
     if allow_expensive:      # the full model keeps a guard of its own inside deploy
         engines = [dataclasses.replace(e, allow_expensive=True) if isinstance(e, ExudynEngine) else e
                    for e in engines]
@@ -404,10 +427,8 @@ def _compare(args) -> int:
 
 def _grid(args) -> list[float]:
     if args.values is not None:
+        flag = "--values"
         vals = [_grid_number("--values", v) for v in _items(args.values, "--values")]
-        repeated = sorted({v for v in vals if vals.count(v) > 1})
-        if repeated:                  # 1 and 1.0: the same point twice
-            raise ParameterError(f"--values: {', '.join(f'{v:g}' for v in repeated)} given more than once")
     else:
         flag = "--logspace" if args.logspace else "--linspace"
         import numpy as np
@@ -424,10 +445,11 @@ def _grid(args) -> list[float]:
         check_count(flag, n, args.allow_expensive)     # before a grid of 1e8 values is made
         if args.logspace and (a <= 0 or b <= 0):
             raise ParameterError("--logspace needs START and STOP > 0")
-        vals = list(np.geomspace(a, b, n) if args.logspace else np.linspace(a, b, n))
-    if not vals:
-        raise ParameterError(f"no values given for --param {args.param}")
-    return [float(v) for v in vals]
+        vals = [float(v) for v in (np.geomspace(a, b, n) if args.logspace else np.linspace(a, b, n))]
+    repeated = sorted({v for v in vals if vals.count(v) > 1})
+    if repeated:                  # 1 and 1.0, or --linspace 1 1 3: the same point more than once
+        raise ParameterError(f"{flag}: {', '.join(f'{v:g}' for v in repeated)} given more than once")
+    return vals
 
 
 def _sweep(args) -> int:
@@ -459,6 +481,9 @@ def _sweep(args) -> int:
         engines = _engines(args.models, args.post_lock, args.allow_expensive)
         if len(engines) != 1 or not isinstance(engines[0], ExudynEngine):
             raise ParameterError("--param n_el sweeps the exudyn model: give --models exudyn[:dtau=D]")
+        if engines[0].n_el is not None:
+            raise ParameterError(f"--param n_el sweeps n_el, which the engine word {args.models!r} fixes too: "
+                                 "leave it out of the word")
         if any(not math.isfinite(v) or v != int(v) or v < 1 for v in vals):
             raise ParameterError(f"--param n_el takes whole numbers >= 1, got {vals}")
         engines = [dataclasses.replace(engines[0], n_el=int(v)) for v in vals]

@@ -173,6 +173,26 @@ def check_periods(name: str, periods) -> float:
     return periods
 
 
+WINDOW_RESOLUTION = 1e-9
+"""The shortest post-lock window as a fraction of the lock-up time: its 2001 samples must stand
+~1000 round-offs of tau_D apart (a window of 3e-300, --post-lock 1e-300, gave samples all equal to
+tau_D; k = 1e-150 made the locked boom's period 3e-75)."""
+
+
+def check_window(case: Case, periods: float) -> float:
+    """A post-lock window every engine can sample beside tau_D: periods of the locked boom's first
+    mode (Rayleigh's estimate, within 3 %) at least WINDOW_RESOLUTION of the rigid lock-up time."""
+    from .case import rigid_tau_D
+    from .cost import rayleigh_frequency
+
+    window = check_periods("post_lock_periods", periods) * 2 * math.pi / rayleigh_frequency(case)
+    if window < WINDOW_RESOLUTION * rigid_tau_D(case.zeta):
+        raise ParameterError(f"post_lock_periods = {periods:g} of the locked boom's first mode is a window of "
+                             f"{window:.3g} in tau (k = {case.k:g}, m_T = {case.m_T:g}), below what tau resolves beside "
+                             f"the lock-up time (~{rigid_tau_D(case.zeta):.3g}): more periods, or a larger k")
+    return window
+
+
 @dataclass(frozen=True, eq=False)
 class PostLock:
     """Post-lock-up root bending moment M_R(tau) / (EI/L), tau measured from the start of deployment."""

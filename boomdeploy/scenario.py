@@ -178,9 +178,18 @@ def _shown(source: str) -> str:
     return text if len(text) <= 120 else f"{text[:100]}...' ({len(source)} characters)"
 
 
+EXPRESSION_LIMIT = 10_000
+"""characters: the longest expression a scenario takes.  A law or a hub motion is a formula (the
+examples' are under 100 characters); parsing and checking 3 MB of one took 22 s in C code that a
+Ctrl-C cannot interrupt."""
+
+
 def _compile(source: str, variables, where: str):
     """The code of expression ``source``, checked (``_NODES``, NAMES and ``variables`` only) and
     made float (``_Floats``); a ParameterError naming ``where`` for anything else."""
+    if len(source) > EXPRESSION_LIMIT:
+        raise ParameterError(f"{where}: the expression is {len(source)} characters long, more than the "
+                             f"{EXPRESSION_LIMIT} a formula takes (write a Python law for more)")
     try:
         tree = ast.parse(source, where, "eval")
     except SyntaxError as err:

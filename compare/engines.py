@@ -28,7 +28,7 @@ from typing import Callable, Protocol
 from ..case import Case, ParameterError, check_tau_max
 from ..cost import Cost, check, check_sample
 from ..provenance import stamp
-from ..result import Deployment
+from ..result import Deployment, check_window
 
 
 class Engine(Protocol):
@@ -99,10 +99,12 @@ class ReducedEngine:
 
         tol = self._tolerances
         check(case, self.level, modes=self.modes, tau_max=tol.limit(case), max_steps=tol.max_steps)
+        if self.post_lock_periods is not None:
+            check_window(case, self.post_lock_periods)
         if self.post_lock_periods is not None and level(self.level).equations == "derived":
-            from ..reduced.postlock import check_window
+            from ..reduced.postlock import check_window as check_modal_window
 
-            check_window(case, self.post_lock_periods)       # eq 14's modal peak search
+            check_modal_window(case, self.post_lock_periods)       # eq 14's modal peak search
 
     def cost(self, case: Case) -> Cost:
         from ..reduced.cost import estimate

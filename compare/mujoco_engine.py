@@ -58,7 +58,7 @@ import numpy as np
 from ..case import Case, ParameterError, check_tau_max, positive, rigid_tau_D
 from ..cost import Cost, rayleigh_frequency
 from ..result import (Deployment, Failure, Histories, PostLock, RunFailure, Status, check_lock_rate, check_periods,
-                      fragile_passage)
+                      check_window, fragile_passage)
 
 DT_MAX = 1e-4          # default step cap [tau]: agreed with Exudyn to 3e-4 in tau_D at N = 20 (issue 12)
 STABILITY = 0.25       # dt * omega_max at most this: measured (k = 1, zeta = 0.05, free hub), the moving chain
@@ -75,6 +75,9 @@ BLOW_UP = 1e3          # |w/L| beyond this: the motion blew up
 MAX_HINGES = 490       # the MJCF nests a body per hinge, and MuJoCo's XML parser (tinyxml2) takes at most
                        # 500 levels: 494 hinges parse with a fixed hub and a tip mass, 495 do not; a free hub
                        # and the tip body add one level each (n = 1e8 ended in a RecursionError)
+K_MAX = 1000.0         # the stiffest spring answered, as the full model's (models/accuracy.py K_MAX): the root's
+                       # bending layer grows sharper with k (default_hinges: at k = 30 the peak curvature still grows
+                       # with N); the same bound keeps the engines comparable
 SECONDS_PER_HINGE_STEP = 1e-6   # CPU s of one RK4 step per hinge (0.86-1.5 us at n = 20, 40: bench/bench_cost.py)
 
 
@@ -461,6 +464,9 @@ class MujocoEngine:
         if self.tau_max is not None:
             check_tau_max("tau_max", self.tau_max)
         positive("dtau_out", self.dtau_out)
+        if self.tau_max is not None and self.tau_max < 2 * self.dtau_out:   # a history of one sample
+            raise ParameterError(f"tau_max must be at least twice the histories' spacing dtau_out = {self.dtau_out:g}, "
+                                 f"got {self.tau_max:g}")
         positive("wall_limit", self.wall_limit)
         if self.post_lock_periods is not None:
             check_periods("post_lock_periods", self.post_lock_periods)
@@ -512,10 +518,19 @@ class MujocoEngine:
         if self.hinges(case) > MAX_HINGES:
             raise ParameterError(f"the mujoco chain would have {self.hinges(case)} hinges (refinement "
                                  f"{self.refinement}), more than the {MAX_HINGES} MuJoCo's model file can nest")
+        if self.post_lock_periods is not None:
+            check_window(case, self.post_lock_periods)
+        if case.k > K_MAX:
+            raise ParameterError(f"k = {case.k:g} is above what the mujoco chain answers (k <= {K_MAX:g}, as the full "
+                                 "model: the release bends the root in a layer the chains do not resolve)")
         try:
             self.step(case)
         except RunFailure as err:         # the run would fail on its first step: the option is wrong
             raise ParameterError(err.reason) from None
+        except ValueError as err:         # MuJoCo's compiler refused the model (masses below mjMINVAL, ...)
+            raise ParameterError(f"MuJoCo cannot model k = {case.k:g}, m_T = {case.m_T:g}, m_R = {case.m_R:g}: "
+                                 f"{str(err).splitlines()[0]} (its scaled masses are k / H_1 times the segments' "
+                                 "lengths)") from None
 
     def cost(self, case: Case) -> Cost:
         """RK4 steps to LOCK_FACTOR rigid lock-up times (or tau_max), then the post-lock window."""
@@ -555,6 +570,8 @@ class MujocoEngine:
         return Deployment(case=case, model=self.name, info=info, **fields)
 
     def _run(self, case: Case, info: dict, deadline: float) -> dict:
+        if self.post_lock_periods is not None:
+            check_window(case, self.post_lock_periods)
         dt = self.step(case)
         tau_max = case.tau_limit(TAU_LIMIT_FLOOR) if self.tau_max is None else self.tau_max
         for halving in range(MAX_HALVINGS + 1):   # a chosen step that breaks the energy law is halved

@@ -45,7 +45,9 @@ def parse_options(items: list[str], spec: str, value=_value) -> dict:
     """The ``name=value`` options after an engine word's first field, each value read by ``value``;
     an option named twice is refused (the later one silently won)."""
     options = {}
-    for item in filter(None, items):
+    for item in items:
+        if not item.strip():                # exudyn: or exudyn:n_el=4: (was silently dropped)
+            raise ParameterError(f"an empty engine option in {spec!r}")
         k, sep, v = item.partition("=")
         if not sep or not k.strip():
             raise ParameterError(f"engine option must be name=value, got {item!r} in {spec!r}")

@@ -24,9 +24,9 @@ import math
 import time
 from dataclasses import dataclass, replace
 
-from boomdeploy.case import Case, ParameterError, positive
+from boomdeploy.case import Case, ParameterError, positive, rigid_tau_D
 from boomdeploy.cost import POINT_OVERHEAD, Cost
-from boomdeploy.result import QUANTITIES, SAFETY, Caveat, Concern, Deployment, Errors
+from boomdeploy.result import QUANTITIES, SAFETY, Caveat, Concern, Deployment, Errors, check_window
 
 from . import build as B
 from . import run as R
@@ -42,12 +42,17 @@ acceleration is resolved to ~1e-3 relative.  Measured: below a ratio of ~2e2 tau
 the rigid limit by ~1e-3 (k = 1e-8, n_el = 32)."""
 
 
-K_PER_ELEMENT = 2.0
-"""The largest k per element of the finest mesh: the release's root curvature k pi/2 (over L) turns
-the tangent by k pi / (2 n_el) across an element, and a cubic ANCF cable element, whose slopes are
-its nodal coordinates, represents less than a half turn (pi).  Measured at the default 128: k = 100
-converges (docs/models.md), k = 300 lost its lock-up crossing, k = 3000 and 1e5 "locked" with error
-bars of 72 % and 170 % of tau_D, k = 1e12 ended past pi/2 (a broken result)."""
+K_MAX = 1000.0
+"""The stiffest spring, k = kbar L / EI, the full model answers: at the default refinement k = 100
+converges (docs/models.md: n_el = 32 within 5e-4), k = 1000 locks with error bars of ~1 % of tau_D,
+while k = 3000 and 1e5 "locked" with bars of 72 % and 170 % and k = 1e12 ended past pi/2 (a broken
+result).  The release's root moment k pi/2 bends the root more sharply as k grows, in a layer no
+mesh of at most tol.max_n_el = 128 elements resolves beyond this."""
+
+
+DTAU_MAX_FRACTION = 1 / 32
+"""The longest step as a fraction of the rigid lock-up time: at n_el = 4, dtau = 0.1 (1/16) lost the
+lock-up crossing, 0.3 broke the solver and 1 ended past pi/2; the default is 5e-4 (1/3000)."""
 
 
 @dataclass(frozen=True)
@@ -186,28 +191,44 @@ def plan(case: Case, *, n_el: int | None = None, dtau: float | None = None, tol:
         raise ParameterError(f"estimate must be True or False, got {estimate!r}")
     if not isinstance(full, bool):
         raise ParameterError(f"full must be True or False, got {full!r}")
+    if post_lock_periods is not None:
+        check_window(case, post_lock_periods)
     first = start(case)
     if n_el is not None or dtau is not None:
         first = Discretisation(first.n_el if n_el is None else n_el, first.dtau if dtau is None else dtau)
+    adaptive = n_el is None and dtau is None
     tau_max = case.tau_limit(TAU_LIMIT_FLOOR) if tau_max is None else tau_max
     R.check_run(dtau=first.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
                 spectral_radius=spectral_radius, wall_limit=wall_limit)
-    base = B.spec(case, n_el=first.n_el, full=full, axial_factor=axial_factor, **builder_options)
-    if not resolved(case, base):
+    if first.dtau > DTAU_MAX_FRACTION * rigid_tau_D(case.zeta):
+        raise ParameterError(f"dtau = {first.dtau:g} takes fewer than {1 / DTAU_MAX_FRACTION:g} steps to the rigid "
+                             f"lock-up time {rigid_tau_D(case.zeta):.3g}: the lock-up crossing cannot be located "
+                             f"(dtau <= {DTAU_MAX_FRACTION * rigid_tau_D(case.zeta):.3g})")
+    try:
+        base = B.spec(case, n_el=first.n_el, full=full, axial_factor=axial_factor, **builder_options)
+        fine_enough = resolved(case, base)           # builds the case's scenario: its ranges are checked
+    except ParameterError as err:     # the scenario's own ranges, in the names of the case
+        raise ParameterError(f"the full model cannot represent k = {case.k:g}, m_T = {case.m_T:g}, "
+                             f"m_R = {case.m_R:g}: {err}") from None
+    if not fine_enough:
         raise ParameterError(
-            f"k = {case.k:g} is below what the full model resolves at n_el = {first.n_el}: the driving "
-            f"torque k pi/2 is within {RESOLUTION:g}x of the round-off of the elastic forces; the boom is "
-            "rigid there to |w/L| ~ k, use the rigid level (--model rigid)")
-    finest = max(first.n_el, tol.max_n_el)
-    if case.k > K_PER_ELEMENT * finest:
+            f"at n_el = {first.n_el}, k = {case.k:g} is below what the full model resolves: the driving "
+            f"torque k pi/2 is within {RESOLUTION:g}x of the round-off of the elastic forces (which grows with "
+            "n_el); the boom is rigid there to |w/L| ~ k: fewer elements, or the rigid level (--model rigid)")
+    if case.k > K_MAX:
         raise ParameterError(
-            f"k = {case.k:g} is above what the full model resolves with at most {finest} elements: the root's "
-            f"curvature at release, k pi/2 over L, turns the boom's tangent by k pi / (2 n_el) = "
-            f"{case.k * math.pi / (2 * finest):.3g} rad across one element, beyond the half turn a cubic cable "
-            f"element represents; k <= {K_PER_ELEMENT:g} n_el (raise tol.max_n_el or --n-el)")
+            f"k = {case.k:g} is above what the full model answers (k <= {K_MAX:g}): the release's root moment "
+            "k pi/2 bends the root in a layer its meshes do not resolve (at k = 3000 the error bars were 72 % of "
+            "tau_D); a reduced level (ritz) reaches further")
     element_steps = check_cost(case, first, tau_max=tau_max, post_lock_periods=post_lock_periods, full=full,
                                estimate=estimate, allow_expensive=allow_expensive)
-    return Plan(first, tau_max, base, element_steps)
+    # the refinement's runs, up to the finest mesh, as deploy makes them (it stops at tol.wall)
+    ladder, d = 0.0, first.finer()
+    while adaptive and estimate and d.n_el <= tol.max_n_el:
+        ladder += R.estimated_cost(case, n_el=d.n_el, dtau=d.dtau, tau_max=tau_max,
+                                   post_lock_periods=post_lock_periods, full=full)[0]
+        d = d.finer()
+    return Plan(first, tau_max, base, element_steps, ladder, tol.wall)
 
 
 @dataclass(frozen=True)
@@ -219,12 +240,18 @@ class Plan:
     tau_max: float
     spec: B.Spec
     element_steps: float
+    refinement_element_steps: float = 0.0
+    wall: float = math.inf
 
     @property
     def cost(self) -> Cost:
-        """The expected CPU cost of the planned runs (boomdeploy.cost)."""
-        return Cost(POINT_OVERHEAD + R.SECONDS_PER_ELEMENT_STEP * self.element_steps,
-                    f"exudyn from {self.first}: ~{self.element_steps:.3g} element-steps")
+        """The CPU cost of the planned runs at most (boomdeploy.cost): the answer's run and its
+        companion, and the refinement to the finest mesh, which deploy stops at ``wall`` seconds."""
+        seconds = R.SECONDS_PER_ELEMENT_STEP * self.element_steps
+        refinement = min(R.SECONDS_PER_ELEMENT_STEP * self.refinement_element_steps, self.wall)
+        return Cost(POINT_OVERHEAD + seconds + refinement,
+                    f"exudyn from {self.first}: ~{self.element_steps:.3g} element-steps"
+                    + (f", and up to {refinement:.3g} s refining" if refinement else ""))
 
 
 def check_cost(case: Case, first: Discretisation, *, tau_max: float, post_lock_periods: float | None,

@@ -46,7 +46,8 @@ def _top(a, b, c, q: float) -> float:
     det(M) w^2 - (c + a q) w + q = 0 (sum and product of the roots: no cancellation there)."""
     det = float(a * c - b * b)              # exact first: its terms cancel to ~1/m_T for a heavy tip
     tr = float(c) + float(a) * q
-    return (tr + math.sqrt(max(tr * tr - 4.0 * det * q, 0.0))) / (2.0 * det)
+    x = 4.0 * det * q / tr / tr             # in (0, 1]; tr * tr overflows at k ~ 1e-154
+    return tr / (2.0 * det) * (1.0 + math.sqrt(max(1.0 - x, 0.0)))
 
 
 @functools.lru_cache(maxsize=4096)      # a sweep's check and estimate ask twice per point
@@ -89,7 +90,10 @@ def estimate(case: Case, level: str, *, modes: int | None = None, tau_max: float
     window = 0.0 if post_lock_periods is None else post_lock_periods * 2 * math.pi / rayleigh_frequency(case)
     if levels.level(level).equations == "ritz":
         N = modes_of(case, modes, post_lock_periods)
-        rate = RITZ_STEPS * N * N / math.sqrt(case.k)          # steps per unit tau
+        # steps per unit tau: RITZ_STEPS was measured at m_T = 1, fixed hub; the mass ratios scale the
+        # fast modes as they scale eq 3's (a heavy tip raises them as sqrt(m_T))
+        scale = fastest_frequency(case) / fastest_frequency(Case(case.k))
+        rate = RITZ_STEPS * N * N / math.sqrt(case.k) * scale
         steps = STARTUP_STEPS + rate * tau_end
         total = steps + rate * window                           # the locked boom: the same modes
         return steps, Cost.of_steps(total, RITZ_SECONDS_PER_STEP * N * N,
@@ -104,9 +108,16 @@ def check(case: Case, level: str, *, modes: int | None, tau_max: float, max_step
     (k -> 0: the boom's vibration, ~sqrt(3/k), sets the step, while the boom is rigid to
     |w/L| ~ k and the rigid level answers)."""
     steps, _ = estimate(case, level, modes=modes, tau_max=tau_max, lock_factor=1.0)
-    if steps > max_steps:
-        raise ParameterError(f"k = {case.k:g} with m_T = {case.m_T:g} is beyond what the {level} level integrates: "
-                             f"lock-up would take ~{steps:.3g} steps (its step follows the boom's vibration, "
-                             f"{fastest_frequency(case):.3g} rad per unit tau, ~sqrt(3 m_T / k)), beyond its "
-                             f"max_steps = {max_steps}; a boom this stiff against its spring barely bends: use the rigid "
-                             "level (--model rigid)")
+    if steps <= max_steps:
+        return
+    tau = min(tau_max, rigid_tau_D(case.zeta))
+    omega = fastest_frequency(case, levels.level(level).flexible)
+    causes = []
+    if omega > 10:           # a flexural mode, not the pendulum (omega = 1), sets the step
+        causes.append(f"its step follows the boom's vibration, {omega:.3g} rad per unit tau (~sqrt(3 m_T / k)): a "
+                      "boom this stiff against its spring barely bends, and the rigid level (--model rigid) answers")
+    if tau > 10:             # heavy damping stretches the deployment
+        causes.append(f"the damped lock-up takes tau ~ {tau:.3g}: less damping")
+    raise ParameterError(f"the {level} level cannot integrate k = {case.k:g}, m_T = {case.m_T:g}, zeta = "
+                         f"{case.zeta:.15g}: lock-up would take ~{steps:.3g} steps, beyond its max_steps = "
+                         f"{max_steps}; " + "; ".join(causes))

@@ -151,10 +151,11 @@ def post_lock(case: Case, b: R.Basis, y_lock: np.ndarray, tau_D: float, periods:
                                          f"(integrator status {status})")
     moment = lambda tau: R.root_moment(dense(ts, ys, Fs, np.atleast_1d(tau))[2:nd], b)   # noqa: E731
     tau = tau_D + np.linspace(0.0, window, n_points)
-    # every step resolves the highest mode kept: _PEAK_POINTS samples per step, then the best one
-    # polished by a bounded search on the continuous extension
+    # every step resolves the highest mode kept: _PEAK_POINTS samples per step, and the output's own
+    # samples (with one mode the steps are long and a sample between them was higher), then the best
+    # one polished by a bounded search on the continuous extension
     x = np.linspace(0.0, 1.0, _PEAK_POINTS + 1)[:-1]
-    fine = np.append((ts[:-1, None] + x[None, :] * np.diff(ts)[:, None]).ravel(), ts[-1])
+    fine = np.union1d(np.append((ts[:-1, None] + x[None, :] * np.diff(ts)[:, None]).ravel(), ts[-1]), tau)
     m = np.abs(moment(fine))
     j = int(np.argmax(m))
     lo, hi = fine[max(j - 1, 0)], fine[min(j + 1, len(fine) - 1)]
@@ -163,4 +164,5 @@ def post_lock(case: Case, b: R.Basis, y_lock: np.ndarray, tau_D: float, periods:
     peak, t_peak = (float(-r.fun), float(r.x)) if -r.fun > m[j] else (float(m[j]), float(fine[j]))
     info = {"modes": b.n_modes, "omega_1": omega_1, "periods": periods, "tau_peak": t_peak,
             "latch_energy_lost": e_lost, "n_steps": int(len(ts) - 1), "n_rhs": int(n_rhs)}
+    tau = np.union1d(tau, [t_peak])              # the peak among the samples, as in eq 14's
     return PostLock(tau=tau, M_R=moment(tau), M_R_peak=peak, window=window, info=info)

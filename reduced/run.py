@@ -7,7 +7,7 @@ from __future__ import annotations
 import dataclasses
 
 from ..case import Case, ParameterError
-from ..result import Deployment, Errors, check_periods
+from ..result import Deployment, Errors, check_window
 from . import levels
 from .postlock import DEFAULT_N_MODES, LockState, post_lock
 
@@ -52,7 +52,7 @@ def deploy(case: Case, level: str = "f4", *, post_lock_periods: float | None = N
     N-mode model with the root locked.  ``tol``: reduced.Tolerances (default: the level's own)."""
     lv = levels.level(level)
     if post_lock_periods is not None:
-        check_periods("post_lock_periods", post_lock_periods)    # before the deployment, not after
+        check_window(case, post_lock_periods)    # before the deployment, not after
     if lv.equations == "ritz":
         from . import ritz
 

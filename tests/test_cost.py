@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from boomdeploy import Case
-from boomdeploy.case import REPRESENTABLE, TAU_MAX_MIN, ParameterError
+from boomdeploy.case import M_T_MAX, REPRESENTABLE, TAU_MAX_MIN, ParameterError
 from boomdeploy.compare.engines import ExudynEngine, ReducedEngine, check_points, get_engine
 from boomdeploy.compare.mujoco_engine import MAX_HINGES, MujocoEngine
 from boomdeploy.cost import COMMAND_BUDGET, POINT_BUDGET
@@ -54,10 +54,10 @@ def test_the_free_hubs_fastest_frequency_is_the_top_eigenvalue_of_eq_3(case):
 
 def test_a_heavy_tip_makes_the_boom_stiff_in_tau_not_singular():
     """det M ~ 0.019 / m_T: the top frequency grows as sqrt(m_T) (tau runs on the tip's slow pendulum)."""
-    f = [fastest_frequency(Case(1.0, m_T)) for m_T in (1e10, 1e20, 1e30)]
-    assert f[1] / f[0] == pytest.approx(1e5, rel=1e-6) and f[2] / f[1] == pytest.approx(1e5, rel=1e-6)
-    with pytest.raises(ParameterError, match="k = 1 with m_T = 1e.30 is beyond what the f4 level integrates"):
-        ReducedEngine("f4").check(Case(1.0, 1e30))
+    f = [fastest_frequency(Case(1.0, m_T)) for m_T in (1e4, 1e6, 1e8)]
+    assert f[1] / f[0] == pytest.approx(10, rel=1e-4) and f[2] / f[1] == pytest.approx(10, rel=1e-6)
+    with pytest.raises(ParameterError, match="the f4 level cannot integrate k = 1e-05, m_T = 1e.08"):
+        ReducedEngine("f4").check(Case(1e-5, 1e8))
 
 
 @pytest.mark.parametrize("level", [lv.name for lv in levels.REGISTRY])
@@ -65,7 +65,7 @@ def test_a_level_refuses_only_what_it_cannot_integrate(level):
     tiny = Case(1e-13)
     engine = ReducedEngine(level)
     if levels.level(level).flexible:
-        with pytest.raises(ParameterError, match=r"^k = 1e-13 with m_T = 1 is beyond what .* max_steps"):
+        with pytest.raises(ParameterError, match=r"^the .* level cannot integrate k = 1e-13, .* max_steps"):
             engine.check(tiny)
         engine.check(Case(1e-7))            # ~5e5 steps: it runs
     else:                                   # no flexural mode: any representable k runs
@@ -101,19 +101,21 @@ def test_every_engine_estimates_and_the_full_model_keeps_its_element_step_guard(
 
 @pytest.mark.parametrize("kw,name", [
     (dict(k=4e-324), "k"), (dict(k=1e-160), "k"), (dict(k=1e160), "k"), (dict(k=1, m_T=1e-200), "m_T"),
-    (dict(k=1, m_T=1e200), "m_T"), (dict(k=1, m_R=1e-170), "m_R"), (dict(k=1, m_R=1e170), "m_R"),
+    (dict(k=1, m_T=1e200), "m_T"), (dict(k=1, m_T=2e8), "m_T"), (dict(k=1, m_R=1e-170), "m_R"), (dict(k=1, m_R=1e170), "m_R"),
     (dict(k=1, zeta=1e-310), "zeta"),
 ])
 def test_parameters_beyond_double_precision_are_refused_by_name(kw, name):
-    with pytest.raises(ParameterError, match=rf"^{name} must be .*within"):
+    with pytest.raises(ParameterError, match=rf"^{name} must be .*(within|at most)"):
         Case(**kw)
     Case(**{**kw, name: 1.0 if name != "zeta" else 0.0})      # the same case in range is fine
 
 
 def test_the_full_model_refuses_k_beyond_its_finest_mesh_and_the_engines_a_tau_max_below_rest():
-    with pytest.raises(ParameterError, match="above what the full model resolves"):
-        ExudynEngine().check(Case(300.0))
-    ExudynEngine().check(Case(100.0))
+    with pytest.raises(ParameterError, match="above what the full model answers"):
+        ExudynEngine().check(Case(3000.0))
+    ExudynEngine().check(Case(1000.0))
+    with pytest.raises(ParameterError, match="above what the mujoco chain answers"):
+        MujocoEngine().check(Case(3000.0))
     for engine in (get_engine("f4"), get_engine("ritz"), get_engine("mujoco")):
         with pytest.raises(ParameterError, match="tau_max must be >= 1e-06"):
             type(engine)(**{**{f: getattr(engine, f) for f in engine.__dataclass_fields__}, "tau_max": TAU_MAX_MIN / 3})
@@ -124,13 +126,22 @@ def _cli(*args):
 
 
 @pytest.mark.parametrize("args,says", [
-    (["run", "--model", "linear", "--k", "3e-11"], "argument --k: k = 3e-11 with m_T = 1 is beyond what the linear level"),
+    (["run", "--model", "linear", "--k", "3e-11"], "error: the linear level cannot integrate k = 3e-11, m_T = 1, zeta = 0"),
     (["run", "--model", "f3", "--k", "5e-324"], "argument --k: k must be within"),
     (["run", "--model", "f1", "--k", "1", "--m-R", "1e-200"], "argument --m-R: m_R must be within"),
     (["run", "--model", "f4", "--k", "1", "--tau-max", "1e-9"], "argument --tau-max: tau_max must be >= 1e-06"),
     (["run", "--model", f"mujoco:n={MAX_HINGES + 1}", "--k", "1"], f"at most {MAX_HINGES}"),
     (["run", "--model", "ritz:modes=4:modes=8", "--k", "1"], "'modes' given more than once"),
-    (["run", "--model", "exudyn", "--k", "5e4"], "above what the full model resolves"),
+    (["run", "--model", "exudyn", "--k", "5e4"], "above what the full model answers"),
+    (["run", "--model", "exudyn", "--k", "1", "--n-el", "4", "--dtau", "0.5"], "argument --dtau: dtau = 0.5 takes fewer"),
+    (["run", "--model", "exudyn", "--k", "1e-150", "--n-el", "4", "--dtau", "2e-3"],
+     "the full model cannot represent k = 1e-150"),
+    (["run", "--model", "mujoco:n=4", "--k", "1e-30"], "MuJoCo cannot model k = 1e-30"),
+    (["run", "--model", "f4", "--k", "2", "--post-lock", "1e-200"], "argument --post-lock: post_lock_periods = 1e-200"),
+    (["run", "--model", "f4", "--k", "1", "--k", "2"], "argument --k: given more than once"),
+    (["compare", "--k", "1", "--models", "ritz:modes=3,f4,ritz:modes=03"], "are the same engine"),
+    (["sweep", "--logspace", "2", "2", "4", "--out", "x.csv"], "--logspace: 2 given more than once"),
+    (["run", "--model", "ritz:", "--k", "1"], "an empty engine option"),
     (["run", "--model", "mujoco:n=4:dt=0.3", "--k", "2"], "dt = 0.3 is beyond RK4's stability"),
     (["run", "--model", "mujoco", "--k", "1e-7"], "a point may take"),
     (["sweep", "--values", "2,,3", "--out", "x.csv"], "--values: an empty item"),
@@ -155,7 +166,7 @@ def test_the_cli_refuses_by_name_before_anything_runs(args, says, tmp_path):
     assert not any(f.is_file() for f in tmp_path.rglob("*"))     # refused before the first point
 
 
-CORNERS = [Case(k, m_T, m_R, zeta) for k in (1e-6, 1e150) for m_T in (0.0, REPRESENTABLE[0], 1e30)
+CORNERS = [Case(k, m_T, m_R, zeta) for k in (1e-6, 1e150) for m_T in (0.0, REPRESENTABLE[0], M_T_MAX)
            for m_R in (math.inf, REPRESENTABLE[0]) for zeta in (0.0, 1 - 1e-12)]
 
 

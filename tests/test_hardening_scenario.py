@@ -325,7 +325,10 @@ def test_a_runaway_power_is_refused_at_once_as_not_finite(tmp_path, law):
     ("1j", r"1j is not a real number"),
     ("sqrt(x=t)", r"only math's functions may be called"),
     ("lambda: 1", r"Lambda is not allowed"),
-    ("-" * 100000 + "1", r"the expression is nested too deeply \(100001 characters\)"),
+    ("-" * 100000 + "1", r"the expression is 100001 characters long, more than the 10000 a formula takes"),
+    ("-" * 4000 + "1", r"the expression is nested too deeply \(4001 characters\)"),
+    # a 3 MB balanced sum took 22 s to parse and check, in C code a Ctrl-C cannot interrupt
+    ("+".join(["0*sin(theta)"] * 200000), r"the expression is 2599999 characters long"),
 ])
 def test_what_an_expression_cannot_be_is_refused_when_read(tmp_path, law, message):
     refused(tmp_path, toml(law=law), r"boom\[0\]\.drive\.law: " + message)
