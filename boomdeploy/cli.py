@@ -15,7 +15,6 @@ import signal
 import sys
 import threading
 import warnings
-from contextlib import contextmanager
 
 from .case import Case, ParameterError, check_tau_max, positive
 from .cost import check_count
@@ -247,8 +246,7 @@ def _run(args) -> int:
         except ParameterError as exc:
             raise ParameterError(f"argument --model: {exc}") from None
     check_points([(engine, case)], allow_expensive=args.allow_expensive, command="run")
-    with _ctrl_c_ends_a_compiled_solve(engine):
-        summary = {**safe_run(engine, case).summary(), "engine": _describe(engine)}
+    summary = {**_in_a_thread(lambda: safe_run(engine, case)).summary(), "engine": _describe(engine)}
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -256,22 +254,28 @@ def _run(args) -> int:
     return EXIT[summary["status"]]
 
 
-@contextmanager
-def _ctrl_c_ends_a_compiled_solve(engine):
-    """A reduced level solves inside numba's compiled loop, which never returns to Python, so a
-    KeyboardInterrupt would wait for the end of the solve (seconds to minutes).  ``run`` writes
-    nothing before the answer, so there Ctrl-C may end the process at once: SIGINT's default
-    action (the shell reports status 130)."""
-    from .compare.engines import ReducedEngine
+def _in_a_thread(work):
+    """``work()``, run in a daemon thread while this (main) thread waits in short joins, so that a
+    Ctrl-C is heard at once even while the work is inside compiled code that never returns to
+    Python (a reduced level's solve releases the GIL: reduced/integrate.py); the KeyboardInterrupt
+    then ends the command with its one line and status 130, and the abandoned thread ends with the
+    process.  (SIGINT's default action ended such a solve at once too, but silently.)"""
+    done: list = []
 
-    if not isinstance(engine, ReducedEngine) or threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    before = signal.signal(signal.SIGINT, signal.SIG_DFL)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, before)
+    def target():
+        try:
+            done.append((True, work()))
+        except BaseException as exc:      # handed to the main thread, which decides
+            done.append((False, exc))
+
+    thread = threading.Thread(target=target, daemon=True)
+    thread.start()
+    while thread.is_alive():
+        thread.join(0.05)
+    ok, value = done[0]
+    if not ok:
+        raise value
+    return value
 
 
 def _simulate(args) -> int:

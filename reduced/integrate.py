@@ -231,7 +231,7 @@ def _locate(sid, p, t, y, f0, h, K, y_out):
     return x, iters, True
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)   # the CLI waits for it in a thread that hears Ctrl-C (cli._in_a_thread)
 def deploy_compiled(sid, p, y0, t0, rtol, atol, tau_max, w_max, max_steps, detect_lock=True):
     """Integrate from state y0 at t0 (rest: zeros at 0) to the lock-up event theta = pi/2, or
     (detect_lock False: the post-lock-up phase) to tau_max.

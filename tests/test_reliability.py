@@ -158,13 +158,13 @@ def test_ctrl_c_on_a_pool_certification_ends_at_once_and_says_no_report(tmp_path
 def test_ctrl_c_ends_a_compiled_reduced_solve_at_once():
     """`run --model ritz` with many modes spends its time in numba's compiled loop, which never
     returns to Python: a KeyboardInterrupt waited for the solve's end (a new user's --modes 100 ran
-    on after two Ctrl-C).  run writes nothing before the answer, so SIGINT's default action ends
-    it (the shell's status 130)."""
+    on after two Ctrl-C), then SIGINT's default action ended it without a word.  The solve runs in
+    a thread (nogil) and the main thread hears the Ctrl-C: status 130 and the one line."""
     p = start("run", "--model", "ritz", "--modes", "32", "--k", "1", "--json")
     time.sleep(3.0)
     code, seconds, err = interrupt(p)
-    assert code in (130, -signal.SIGINT) and seconds < 2.0, (code, seconds, err)
-    assert "Traceback" not in err
+    assert code == 130 and seconds < 2.0, (code, seconds, err)
+    assert err == "boomdeploy: interrupted\n", err
 
 
 @pytest.mark.slow
