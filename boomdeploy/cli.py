@@ -8,6 +8,7 @@ pass, 1 any other error (one line, no traceback), 130 interrupted (Ctrl-C), 141 
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import math
 import os
@@ -21,11 +22,15 @@ from .cost import check_count
 
 
 def _number(text: str) -> float:
-    """argparse type: any float literal, inf and nan included (Case says which are allowed)."""
+    """argparse type: any float literal, inf and nan included (Case says which are allowed); one
+    that underflows to 0 (1e-400) is refused as such, not read as 0."""
     try:
-        return float(text)
+        x = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if x == 0 and any(c in "123456789" for c in text.lower().split("e")[0]):
+        raise argparse.ArgumentTypeError(f"{text!r} underflows to 0 in double precision")
+    return x
 
 
 def _workers(text: str) -> int:
@@ -103,7 +108,8 @@ ENGINE_WORDS = ("comma-separated engine words: levels, ritz[:modes=N], exudyn[:n
 POST_LOCK = ("also solve the post-lock-up vibration for this many periods of its first mode (default: none, "
              "deployment only)")
 FLAGS = {"k": "--k", "m_T": "--m-T", "m_R": "--m-R", "zeta": "--zeta"}
-NAMED = {**FLAGS, "tau_max": "--tau-max", "post_lock_periods": "--post-lock", "dtau": "--dtau"}
+NAMED = {**FLAGS, "tau_max": "--tau-max", "post_lock_periods": "--post-lock", "dtau": "--dtau",
+         "tol.tau_D": "--tol-tau-D", "tol.w_lock": "--tol-w-lock"}
 """The option an error names by the parameter its message begins with."""
 
 
@@ -302,10 +308,14 @@ def _simulate(args) -> int:
         result = simulate_scenario(sc, shapes_at=shapes_at, allow_expensive=args.allow_expensive)
     except ScenarioError as err:    # found when the run starts (a law that failed, a step too long): its file too
         raise ParameterError(f"{args.file}: {err}") from None
-    shown = {s.t for s in result.shapes}
-    if len(shown) < len(shapes_at):
-        print(f"boomdeploy: note: {len(shapes_at) - len(shown)} of the --shapes-at instants lie beyond the run's "
-              f"end at t = {result.t[-1]:g} (or share its nearest step): no shape for them", file=sys.stderr)
+    beyond = sum(t > result.t[-1] for t in shapes_at)
+    shared = len(shapes_at) - beyond - len({s.t for s in result.shapes})
+    if beyond:
+        print(f"boomdeploy: note: {beyond} of the --shapes-at instants lie beyond the run's end at "
+              f"t = {result.t[-1]:g}: no shape for them", file=sys.stderr)
+    if shared > 0:
+        print(f"boomdeploy: note: {shared} of the --shapes-at instants share their nearest solver step with "
+              "another: one shape for each step", file=sys.stderr)
     # what made it: the scenario itself (its TOML table, so a lost or edited file does not lose
     # it) and the versions, in the printed JSON and in both files
     summary = scenario_record(result, args.nondimensional)
@@ -605,6 +615,7 @@ def main(argv=None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 128 + signal.SIGPIPE
     except Exception as exc:  # the CLI's promise: a message, never a traceback
-        what = "" if isinstance(exc, OSError) else f"{type(exc).__name__}: "
+        what = f"{type(exc).__name__}: " if not isinstance(exc, OSError) else \
+            "writing the output: " if exc.errno == errno.ENOSPC and not exc.filename else ""   # stdout, a full disk
         print(f"boomdeploy: error: {what}{exc}", file=sys.stderr)
         return 1

@@ -68,6 +68,10 @@ class Accuracy:
     def __post_init__(self):
         for name in ("tau_D", "w_lock", "wall"):
             positive(f"tol.{name}", getattr(self, name))
+        for name in ("tau_D", "w_lock"):    # a bar as large as the quantity itself is no target
+            if getattr(self, name) > 1:
+                raise ParameterError(f"tol.{name} must be at most 1 (tau_D ~ 1.6, |w_lock| <= 1), got "
+                                     f"{getattr(self, name):g}")
         if isinstance(self.max_n_el, bool) or not isinstance(self.max_n_el, int) or self.max_n_el < 2:
             raise ParameterError(f"tol.max_n_el must be an integer >= 2, got {self.max_n_el!r}")
 

@@ -142,6 +142,8 @@ def _cli(*args):
     (["compare", "--k", "1", "--models", "ritz:modes=3,f4,ritz:modes=03"], "are the same engine"),
     (["sweep", "--logspace", "2", "2", "4", "--out", "x.csv"], "--logspace: 2 given more than once"),
     (["run", "--model", "ritz:", "--k", "1"], "an empty engine option"),
+    (["run", "--model", "f4", "--k", "3e-401"], "argument --k: '3e-401' underflows to 0"),
+    (["run", "--model", "exudyn", "--k", "1", "--tol-w-lock", "5"], "argument --tol-w-lock: tol.w_lock must be at most 1"),
     (["run", "--model", "mujoco:n=4:dt=0.3", "--k", "2"], "dt = 0.3 is beyond RK4's stability"),
     (["run", "--model", "mujoco", "--k", "1e-7"], "a point may take"),
     (["sweep", "--values", "2,,3", "--out", "x.csv"], "--values: an empty item"),
