@@ -252,7 +252,13 @@ def _run(args) -> int:
         except ParameterError as exc:
             raise ParameterError(f"argument --model: {exc}") from None
     check_points([(engine, case)], allow_expensive=args.allow_expensive, command="run")
-    summary = {**_in_a_thread(lambda: safe_run(engine, case)).summary(), "engine": _describe(engine)}
+    from .compare.engines import ReducedEngine
+
+    # a reduced level's compiled solve cannot hear Ctrl-C in this thread; Exudyn must stay in it (its
+    # interrupt flag is the main thread's, and a C++ solve abandoned at exit aborts the process)
+    work = lambda: safe_run(engine, case)          # noqa: E731
+    result = _in_a_thread(work) if isinstance(engine, ReducedEngine) else work()
+    summary = {**result.summary(), "engine": _describe(engine)}
     if args.json:
         print(json.dumps(summary, indent=2))
     else:

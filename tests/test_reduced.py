@@ -221,7 +221,16 @@ def test_heavy_damping_crossing_is_resolved_or_refused():
 
 
 def test_singular_mass_matrix_is_a_failure_with_its_reason():
-    d = deploy(Case(1.0, m_T=1e16), "f4")
+    """m_T = 1e16 makes eq 3's mass matrix singular in floats (its determinant is ~0.019 / m_T of
+    its entries): a Case refuses m_T above 1e8 by name, and the solver, given such parameters below
+    the Case, still says what went wrong."""
+    from boomdeploy import ParameterError
+    from boomdeploy.reduced.solve import SYSTEM_ID, integrate_deployment
+
+    with pytest.raises(ParameterError, match="m_T must be at most 1e.08"):
+        Case(1.0, m_T=1e16)
+    p = np.array([1.0, 0.0, 1e16, 0.0])           # k, zeta, m_T, m_R (fixed hub)
+    d = integrate_deployment(Case(1.0), "f4", SYSTEM_ID[("f4", True)], p, 6, Tolerances(), lambda y: y[:3])
     assert d.status is Status.FAILED and "singular" in d.reason
 
 
