@@ -24,9 +24,9 @@ import math
 import time
 from dataclasses import dataclass, replace
 
-from boomdeploy.case import Case, ParameterError, positive, rigid_tau_D
-from boomdeploy.cost import POINT_OVERHEAD, Cost
-from boomdeploy.result import QUANTITIES, SAFETY, Caveat, Concern, Deployment, Errors, check_window
+from ..case import Case, ParameterError, positive, rigid_tau_D
+from ..cost import POINT_OVERHEAD, Cost
+from ..result import QUANTITIES, SAFETY, Caveat, Concern, Deployment, Errors, check_window
 
 from . import build as B
 from . import run as R

@@ -32,8 +32,8 @@ from exudyn.itemInterface import (CartesianSpringDamper, CoordinateConstraint, M
                                   ObjectGenericODE2, ObjectGround, ObjectJointGeneric, ObjectJointRevolute2D,
                                   ObjectRigidBody2D, SensorBody, SensorNode, SensorObject)
 
-from boomdeploy.case import ParameterError
-from boomdeploy import scenario as S
+from ..case import ParameterError
+from .. import scenario as S
 
 DEFAULT_AXIAL_FACTOR = 1e5
 """EA L^2 / EI of a boom whose EA is not given (an axial strain ~1e-5 of the bending scale)."""

@@ -18,8 +18,8 @@ from typing import Callable
 
 import numpy as np
 
-from boomdeploy import scenario as S
-from boomdeploy.case import Case, ParameterError, SIBoom, positive
+from .. import scenario as S
+from ..case import Case, ParameterError, SIBoom, positive
 
 from .assembly import Model, assemble
 

@@ -29,9 +29,9 @@ import math
 import time
 import numpy as np
 
-from boomdeploy import scenario as S
-from boomdeploy.case import ParameterError
-from boomdeploy.result import KINDS, Caveat, Concern, Failure, RunFailure, ScenarioResult, Shape, Status
+from .. import scenario as S
+from ..case import ParameterError
+from ..result import KINDS, Caveat, Concern, Failure, RunFailure, ScenarioResult, Shape, Status
 
 from . import assembly as A
 from . import run as R

@@ -27,10 +27,10 @@ from scipy.optimize import brentq
 from scipy.sparse import csc_matrix
 from scipy.sparse.linalg import splu
 
-from boomdeploy import scenario as S
-from boomdeploy.case import Case, ParameterError, check_tau_max, positive, real
-from boomdeploy.cost import POINT_BUDGET, rayleigh_frequency
-from boomdeploy.result import (Deployment, Failure, Histories, LockUp, PostLock, RunFailure, Status, check_lock_rate,
+from .. import scenario as S
+from ..case import Case, ParameterError, check_tau_max, positive, real
+from ..cost import POINT_BUDGET, rayleigh_frequency
+from ..result import (Deployment, Failure, Histories, LockUp, PostLock, RunFailure, Status, check_lock_rate,
                                check_periods, fragile_passage)
 
 from . import assembly as A

@@ -55,8 +55,8 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from boomdeploy.case import Case, ParameterError, real
-from boomdeploy.result import PostLock, check_periods
+from ..case import Case, ParameterError, real
+from ..result import PostLock, check_periods
 
 __all__ = ["LockState", "Modes", "modes", "post_lock", "DEFAULT_N_MODES"]
 

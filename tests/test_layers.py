@@ -1,0 +1,83 @@
+"""The import structure (../shared/DESIGN.md, "How the parts fit"), read from the source's AST, so
+that the package-dir mapping (boomdeploy.reduced = reduced/, ...) is followed, every import counted
+(at module level and inside functions, where the lazy ones are):
+
+- reduced/ and models/ know the Case, the Scenario and the result types, and nothing of each other
+  or of compare/;
+- the core (boomdeploy/) imports no layer above it at module level, and never the CLI;
+- nothing but the CLI and ``__main__`` imports the CLI.
+"""
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = {"boomdeploy": ROOT / "boomdeploy", "boomdeploy.reduced": ROOT / "reduced",
+            "boomdeploy.models": ROOT / "models", "boomdeploy.compare": ROOT / "compare"}
+
+
+def modules():
+    for package, folder in PACKAGES.items():
+        for path in sorted(folder.glob("*.py")):
+            name = package if path.stem == "__init__" else f"{package}.{path.stem}"
+            yield name, package, path
+
+
+def imports(name: str, package: str, path: Path):
+    """(imported module, at module level?) for every import in the file."""
+    tree = ast.parse(path.read_text())
+    top = {id(n) for n in tree.body}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for a in node.names:
+                yield a.name, id(node) in top
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[:len(base) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            for a in node.names:       # "from . import scenario" imports a module
+                yield (f"{mod}.{a.name}" if f"{mod}.{a.name}" in MODULES else mod), id(node) in top
+
+
+MODULES = {name for name, _, _ in modules()}
+GRAPH = {name: [(m, top) for m, top in imports(name, package, path) if m.startswith("boomdeploy")]
+         for name, package, path in modules()}
+
+
+def layer(module: str) -> str:
+    for package in ("boomdeploy.reduced", "boomdeploy.models", "boomdeploy.compare"):
+        if module == package or module.startswith(package + "."):
+            return package
+    return "boomdeploy.cli" if module.startswith("boomdeploy.cli") else "core"
+
+
+@pytest.mark.parametrize("lower", ["boomdeploy.reduced", "boomdeploy.models"])
+def test_reduced_and_models_know_neither_each_other_nor_compare(lower):
+    other = {"boomdeploy.reduced": "boomdeploy.models", "boomdeploy.models": "boomdeploy.reduced"}[lower]
+    wrong = [(m, i) for m, edges in GRAPH.items() if layer(m) == lower
+             for i, _ in edges if layer(i) in (other, "boomdeploy.compare", "boomdeploy.cli")]
+    assert not wrong, wrong
+
+
+def test_the_core_never_imports_the_cli_and_no_layer_at_module_level():
+    wrong = [(m, i, top) for m, edges in GRAPH.items() if layer(m) == "core" and m != "boomdeploy.__main__"
+             for i, top in edges if layer(i) == "boomdeploy.cli" or (top and layer(i) != "core")]
+    assert not wrong, wrong
+
+
+def test_only_the_cli_imports_the_cli():
+    wrong = [(m, i) for m, edges in GRAPH.items() if layer(m) not in ("boomdeploy.cli",)
+             and m != "boomdeploy.__main__" for i, _ in edges if layer(i) == "boomdeploy.cli"]
+    assert not wrong, wrong
+
+
+def test_the_graph_reads_every_module():
+    assert {"boomdeploy.case", "boomdeploy.reduced.solve", "boomdeploy.models.run",
+            "boomdeploy.compare.engines"} <= MODULES
+    assert ("boomdeploy.case", True) in GRAPH["boomdeploy.reduced.solve"]      # a relative import resolved
