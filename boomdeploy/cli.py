@@ -251,6 +251,7 @@ def _run(args) -> int:
                 engine = as_engine(engine, **changes)
         except ParameterError as exc:
             raise ParameterError(f"argument --model: {exc}") from None
+        engine = _allowing(engine, args.allow_expensive)
     check_points([(engine, case)], allow_expensive=args.allow_expensive, command="run")
     from .compare.engines import ReducedEngine
 
@@ -377,23 +378,27 @@ def _grid_number(flag: str, text: str) -> float:
     return x
 
 
+def _repeated(items) -> list:
+    """The items given more than once, sorted (counted once each: a grid may hold 1e6 values)."""
+    from collections import Counter
+
+    return sorted(x for x, n in Counter(items).items() if n > 1)
+
+
 def _items(text: str, flag: str) -> list[str]:
     """The items of a comma-separated list (--models, --cases, --values, --shapes-at): an empty or
     a repeated item is refused by ``flag`` (a slip, which the list would silently drop or run twice)."""
     items = [w.strip() for w in text.split(",")]
     if "" in items:
         raise ParameterError(f"{flag}: an empty item in {text!r}")
-    repeated = sorted({w for w in items if items.count(w) > 1})
+    repeated = _repeated(items)
     if repeated:
         raise ParameterError(f"{flag}: {', '.join(map(repr, repeated))} given more than once in {text!r}")
     return items
 
 
 def _engines(text: str, post_lock, allow_expensive: bool = False):
-    import dataclasses
-
     from .compare import get_engine
-    from .compare.engines import ExudynEngine
 
     words = _items(text, "--models")
     engines = [get_engine(w, post_lock_periods=post_lock) for w in words]
@@ -402,10 +407,19 @@ def _engines(text: str, post_lock, allow_expensive: bool = False):
         if e.key in seen:
             raise ParameterError(f"--models: {seen[e.key]!r} and {w!r} are the same engine")
         seen[e.key] = w
-    if allow_expensive:      # the full model keeps a guard of its own inside deploy
-        engines = [dataclasses.replace(e, allow_expensive=True) if isinstance(e, ExudynEngine) else e
-                   for e in engines]
-    return engines
+    return [_allowing(e, allow_expensive) for e in engines]
+
+
+def _allowing(engine, allow_expensive: bool):
+    """``engine``, told of --allow-expensive where it keeps a guard of its own (the full model's,
+    inside deploy), whichever word made it (exudyn:n_el=10000 as well as exudyn)."""
+    from .compare.engines import ExudynEngine
+
+    if allow_expensive and isinstance(engine, ExudynEngine):
+        import dataclasses
+
+        return dataclasses.replace(engine, allow_expensive=True)
+    return engine
 
 
 def _compare(args) -> int:
@@ -466,7 +480,7 @@ def _grid(args) -> list[float]:
         if args.logspace and (a <= 0 or b <= 0):
             raise ParameterError("--logspace needs START and STOP > 0")
         vals = [float(v) for v in (np.geomspace(a, b, n) if args.logspace else np.linspace(a, b, n))]
-    repeated = sorted({v for v in vals if vals.count(v) > 1})
+    repeated = _repeated(vals)
     if repeated:                  # 1 and 1.0, or --linspace 1 1 3: the same point more than once
         raise ParameterError(f"{flag}: {', '.join(f'{v:g}' for v in repeated)} given more than once")
     return vals
@@ -539,7 +553,7 @@ def _certify(args) -> int:
     from .compare.certify_report import write_report
 
     try:
-        engine = get_engine(args.engine)
+        engine = _allowing(get_engine(args.engine), args.allow_expensive)
     except ParameterError as exc:
         raise ParameterError(f"argument SPEC: {exc}") from None
     cases = None if args.cases is None else _items(args.cases, "--cases")

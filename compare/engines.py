@@ -101,10 +101,10 @@ class ReducedEngine:
         check(case, self.level, modes=self.modes, tau_max=tol.limit(case), max_steps=tol.max_steps)
         if self.post_lock_periods is not None:
             check_window(case, self.post_lock_periods)
-        if self.post_lock_periods is not None and level(self.level).equations == "derived":
-            from ..reduced.postlock import check_window as check_modal_window
+            if level(self.level).equations == "derived":
+                from ..reduced.postlock import check_window as check_modal_window
 
-            check_modal_window(case, self.post_lock_periods)       # eq 14's modal peak search
+                check_modal_window(case, self.post_lock_periods)       # eq 14's modal peak search
 
     def cost(self, case: Case) -> Cost:
         from ..reduced.cost import estimate
