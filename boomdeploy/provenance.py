@@ -13,12 +13,13 @@ _PACKAGES = ("boomdeploy", "boomdeploy.reduced", "boomdeploy.models", "boomdeplo
 
 @lru_cache(maxsize=1)
 def source_hash() -> str:
-    """sha256 (first 12 hex) of every .py file of the four packages (wherever they are installed)."""
+    """sha256 (first 12 hex) of every .py file of the four packages and their subpackages (wherever
+    they are installed)."""
     h = hashlib.sha256()
     for name in _PACKAGES:
         folder = Path(util.find_spec(name).submodule_search_locations[0])
-        for f in sorted(folder.glob("*.py")):
-            h.update(f"{name}/{f.name}".encode())
+        for f in sorted(folder.rglob("*.py")):
+            h.update(f"{name}/{f.relative_to(folder).as_posix()}".encode())
             h.update(f.read_bytes())
     return h.hexdigest()[:12]
 

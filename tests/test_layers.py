@@ -21,9 +21,11 @@ PACKAGES = {"boomdeploy": ROOT / "boomdeploy", "boomdeploy.reduced": ROOT / "red
 
 def modules():
     for package, folder in PACKAGES.items():
-        for path in sorted(folder.glob("*.py")):
-            name = package if path.stem == "__init__" else f"{package}.{path.stem}"
-            yield name, package, path
+        for path in sorted(folder.rglob("*.py")):    # subpackages too (compare/engines/, ...)
+            parts = path.relative_to(folder).with_suffix("").parts
+            sub = ".".join((package,) + parts[:-1])
+            name = sub if parts[-1] == "__init__" else f"{sub}.{parts[-1]}"
+            yield name, sub, path
 
 
 def imports(name: str, package: str, path: Path):
