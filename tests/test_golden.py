@@ -40,6 +40,8 @@ COMMANDS: dict[str, list[str]] = {
     "compare_k5_json": ["compare", "--models", "ritz:modes=4,f4,exudyn:n_el=3:dtau=0.01", "--k=5", "--json"],
     # the scenario cookbook
     **{f"simulate_{p.stem}": ["simulate", str(p), "--json"] for p in sorted(EXAMPLES.glob("*.toml"))},
+    **{f"simulate_table_{stem}": ["simulate", str(EXAMPLES / f"{stem}.toml")]
+       for stem in ("unequal_booms", "constant_torque", "spin_up")},
 }
 _SLOW = {"simulate_four_booms", "compare_k5_json"}
 
