@@ -197,9 +197,9 @@ def test_the_representable_corners_are_refused_by_name_or_run_to_a_status(level,
 def test_allow_expensive_reaches_an_exudyn_engine_of_any_word():
     """run --model exudyn:n_el=... --allow-expensive was still refused by the full model's own guard:
     only the bare word 'exudyn' was told of the flag."""
-    from boomdeploy.cli import _allowing
+    from boomdeploy.cli.inputs import allowing
 
-    engine = _allowing(get_engine("exudyn:n_el=10000:dtau=1e-3"), True)
+    engine = allowing(get_engine("exudyn:n_el=10000:dtau=1e-3"), True)
     assert engine.allow_expensive
     check_points([(engine, Case(1.0))], allow_expensive=True)         # not refused
     with pytest.raises(ParameterError, match="element-steps"):

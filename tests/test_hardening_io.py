@@ -346,9 +346,9 @@ def test_compare_prints_its_table_first_and_the_rest_only_with_json(args, tmp_pa
 def _subparsers():
     import argparse
 
-    from boomdeploy.cli import _parser
+    from boomdeploy.cli.parser import build_parser
 
-    parser = _parser()
+    parser = build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     return parser, sub.choices
 

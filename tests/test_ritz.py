@@ -199,7 +199,7 @@ def test_options_and_errors_name_the_parameter():
 
 def test_registry_is_light():
     """Importing the registry, and building the CLI's parser from it, loads no numba, scipy, sympy."""
-    code = ("import sys; import boomdeploy.reduced.levels; from boomdeploy.cli import _parser; _parser(); "
+    code = ("import sys; import boomdeploy.reduced.levels; from boomdeploy.cli.parser import build_parser; build_parser(); "
             "print(','.join(m for m in ('numba', 'scipy', 'sympy') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == ""

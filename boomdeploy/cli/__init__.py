@@ -1,0 +1,16 @@
+"""Deploy flexible space booms on reduced or full models: run, compare, sweep, simulate, certify, reproduce.
+
+Exit status: 0 done (``run``: locked; ``certify``: passed), 2 bad input (a one-line message naming
+the parameter), 3 ``run`` ended without lock-up, 4 ``run`` failed, 5 ``certify``: the engine did not
+pass, 1 any other error (one line, no traceback), 130 interrupted (Ctrl-C), 141 stdout closed early
+(e.g. piped into ``head``).
+
+The command line is a thin roof over the public API: ``parser`` reads the words, ``inputs`` checks
+them into Cases and engines, ``commands`` calls the API, ``output`` prints, ``entry`` turns every
+failure into its one line and exit status.
+"""
+from .commands import EXIT, NOT_CERTIFIED
+from .entry import main
+from .output import format_table
+
+__all__ = ["main", "format_table", "EXIT", "NOT_CERTIFIED"]
