@@ -13,27 +13,21 @@ The rule, per case and quantity q in (tau_D, w_lock, theta_dot_lock, v_lock, M_R
 bar_ref: the reference's own error bar (0 where it has none); abs, rel: what this project allows an
 engine beyond it (1e-3 in tau_D, 2e-3 in w_lock and v_lock over L, 2 % of theta_dot_lock (+2e-2),
 1 % of M_R_peak (+2e-3)).  A quantity the reference does not give (nan) is not judged, nor one it
-cannot give converged (compare.reference.not_converged, with the reason in the report): theta_dot_lock
-without damping, where the root rate is a modal series with no limit (the reference's two-grid bars
-failed to cover its error in 9 of 38 cases of bench/convergence_models.py; the MuJoCo chain gives
-24.0 and 12.4 at N = 20 and 40 against the reference's 8.75 +- 0.46 at k = 1), and M_R_peak without
-damping, the post-lock peak that inherits it (5.1-5.75 at fixed-mT1-k1-z0 from four models and
-their ladders, none settling).  A case passes when
-the engine's status is the reference's and every judged quantity is inside.
+cannot give converged (compare.reference.not_converged, with the reason in the report):
+theta_dot_lock without damping, where the root rate is a modal series with no limit, and M_R_peak
+without damping, the post-lock peak that inherits it (docs/reference.md has the measurements).  A
+case passes when the engine's status is the reference's and every judged quantity is inside.
 
 Fragile cases (the reference's theta came within FRAGILE_MARGIN of pi/2 before it crossed,
 Concern.FRAGILE_PASSAGE: a small change of the model can move the first passage to the near miss)
 are marked and judged with FRAGILE_FACTOR times the allowance.  A fragile case also passes by
-crossing at one of the reference's near misses (ReferenceCase.near_misses): the reference came
-within its margin of pi/2 there, so a model that differs from it by more than that margin in theta
-may cross there instead, as the reference's own ladder does (fixed-mT1-k10-z0: n_el = 32 and 128
-cross at 0.527 and 0.522, 64 at 0.316, its near miss) and as the MuJoCo chain does at
-free-mR2-mT0.5-k0.5-z0 (N = 10 and 80 cross at 1.656 and 1.652, by the reference's 1.653; N = 20
-and 40 at 1.4747 and 1.4749, by its near miss at 1.4744, 0.0065 rad below pi/2).  That is judged strictly, with the plain allowance (no FRAGILE_FACTOR):
-tau_D against the near miss's tau, w_lock and v_lock against the reference's histories there;
-theta_dot_lock and M_R_peak are not judged (at a near miss the reference's theta has a maximum and
-its post-lock answer belongs to its own later passage).  The report says which way each fragile case
-passed.  The engine passes when every case passes.
+crossing at one of the reference's near misses (ReferenceCase.near_misses): a model that differs
+from the reference by more than the margin in theta may cross there instead, as the reference's own
+mesh ladder does (docs/reference.md).  That is judged strictly, with the plain allowance: tau_D
+against the near miss's tau, w_lock and v_lock against the reference's histories there;
+theta_dot_lock and M_R_peak are not judged (at a near miss the reference's post-lock answer belongs
+to its own later passage).  The report says which way each fragile case passed.  The engine passes
+when every case passes.
 """
 from __future__ import annotations
 

@@ -337,9 +337,8 @@ def dense(ts, ys, Fs, tau):
 
 def _flush_if_callees_changed() -> None:
     """Empty this module's numba cache when _generated.py or ritz_equations.py changed since it was
-    written: numba checks only this file's time stamp, so after an edit of the right-hand sides
-    the stale machine code ran (seen in this wave: after ritz_equations' mass-matrix change,
-    ritz's tau_D was 0.822 at every k, with no error)."""
+    written: numba checks only this file's time stamp, so an edit of the right-hand sides would
+    otherwise run the stale machine code."""
     here = Path(__file__).parent
     digest = hashlib.sha256(b"".join((here / f).read_bytes() for f in ("_generated.py", "ritz_equations.py")))
     dispatchers = [f for f in globals().values() if getattr(f, "_cache", None) is not None

@@ -152,8 +152,8 @@ def post_lock(case: Case, b: R.Basis, y_lock: np.ndarray, tau_D: float, periods:
     moment = lambda tau: R.root_moment(dense(ts, ys, Fs, np.atleast_1d(tau))[2:nd], b)   # noqa: E731
     tau = tau_D + np.linspace(0.0, window, n_points)
     # every step resolves the highest mode kept: _PEAK_POINTS samples per step, and the output's own
-    # samples (with one mode the steps are long and a sample between them was higher), then the best
-    # one polished by a bounded search on the continuous extension
+    # samples (with one mode the steps are long, and a sample between them may be higher), then the
+    # best one polished by a bounded search on the continuous extension
     x = np.linspace(0.0, 1.0, _PEAK_POINTS + 1)[:-1]
     fine = np.union1d(np.append((ts[:-1, None] + x[None, :] * np.diff(ts)[:, None]).ravel(), ts[-1]), tau)
     m = np.abs(moment(fine))
