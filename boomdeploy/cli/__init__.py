@@ -1,4 +1,4 @@
-"""Deploy flexible space booms on reduced or full models: run, compare, sweep, simulate, certify, reproduce.
+"""The ``boomdeploy`` command: run, compare, sweep, simulate, certify, reproduce.
 
 Exit status: 0 done (``run``: locked; ``certify``: passed), 2 bad input (a one-line message naming
 the parameter), 3 ``run`` ended without lock-up, 4 ``run`` failed, 5 ``certify``: the engine did not

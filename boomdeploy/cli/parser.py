@@ -82,6 +82,7 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"boomdeploy: error: {message}\n")
 
 
+DESCRIPTION = "Deploy flexible space booms on reduced or full models: run, compare, sweep, simulate, certify, reproduce."
 ENGINE_WORDS = ("comma-separated engine words: levels, ritz[:modes=N], exudyn[:n_el=N:dtau=D], mujoco[:n=N:dt=D], installed "
                 "plug-in names, package.module:callable[:opt=val...] (docs/engines.md)")
 POST_LOCK = ("also solve the post-lock-up vibration for this many periods of its first mode (default: none, "
@@ -198,10 +199,9 @@ def _add_reproduce(sub) -> None:
 def build_parser() -> argparse.ArgumentParser:
     """The ``boomdeploy`` parser: one subparser per command."""
     from ..reduced.levels import REGISTRY
-    from . import __doc__ as description
 
     levels = tuple(lv.name for lv in REGISTRY if not lv.printed)
-    parser = _Parser(prog="boomdeploy", description=description.splitlines()[0])
+    parser = _Parser(prog="boomdeploy", description=DESCRIPTION)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     _add_run(sub, levels)
     for add in (_add_compare, _add_sweep, _add_simulate, _add_certify, _add_reproduce):
