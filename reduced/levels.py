@@ -19,6 +19,8 @@ Fields of a ``Level``:
 - ``printed``    the memo's equations as printed where they differ from the derivation (errata)
 - ``options``    engine options it takes (``ritz:modes=8``)
 - ``flexible``   whether the boom bends (False: w = 0, no flexural mode sets the step)
+- ``inextensible`` whether the boom keeps its length: the axial tip displacement u = -(3/5) w^2
+                 (eq 2) enters its post-lock-up start (eq 14); the others keep u = 0
 - ``doc``        one line: what it is, with the memo's equation numbers
 """
 from __future__ import annotations
@@ -44,6 +46,7 @@ class Level:
     dashed: bool = False
     options: tuple = ()
     flexible: bool = True
+    inextensible: bool = False
 
 
 REGISTRY = (
@@ -55,14 +58,14 @@ REGISTRY = (
           energy=BOTH, momentum=True, memo=True),
     Level("f3", "$f_3$", "tab:green", "f2 + differential stiffness (eq 4d, A9)", momentum=True, memo=True),
     Level("f4", "$f_4$", "tab:red", "f3 + the first-order structural terms, inextensible (A10)",
-          energy=BOTH, momentum=True, memo=True),
+          energy=BOTH, momentum=True, memo=True, inextensible=True),
     Level("rigid", "rigid boom", "tab:gray", "w = 0, eq (7) derived", energy=BOTH, momentum=True,
           dashed=True, flexible=False),
     Level("ritz", "ritz, N modes", "tab:cyan", "geometrically exact inextensible boom, N clamped-free "
           "modes of its angle field (beyond the memo)", equations="ritz", energy=BOTH, momentum=True,
           options=("modes",)),
     Level("f4-printed", "$f_4$, (A10) as printed", "tab:orange", "f4 with (A10) as printed (errata E3; "
-          "its v row is f4's)", momentum=True, printed=True, dashed=True),
+          "its v row is f4's)", momentum=True, printed=True, dashed=True, inextensible=True),
     Level("rigid-printed", "eq (7) as printed", "tab:gray", "eq (7) as printed (errata E4)", printed=True,
           dashed=True, flexible=False),
 )

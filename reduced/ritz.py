@@ -87,13 +87,13 @@ def deploy(case: Case, modes: int | None = None, *, post_lock_periods: float | N
         check_periods("post_lock_periods", post_lock_periods)
     b = R.basis(case.m_T, N, n_quad)
     p = R.pack(case, b)
-    result = integrate_deployment(case, model, R.RITZ, p, 2 * (N + 2), tol, lambda y: R.outputs(y, b),
-                                  info={"modes": N, "n_quad": len(b.s)})
+    phase = integrate_deployment(case, model, R.RITZ, p, 2 * (N + 2), tol, lambda y: R.outputs(y, b),
+                                 info={"modes": N, "n_quad": len(b.s)})
+    result = phase.result
     if post_lock_periods is None or not result.locked:
         return result
-    y = np.array(result.info["state_lock"])
     try:
-        pl = post_lock(case, b, y, result.tau_D, post_lock_periods, tol)
+        pl = post_lock(case, b, phase.state, result.tau_D, post_lock_periods, tol)
     except RunFailure as err:
         return dataclasses.replace(result, status=Status.FAILED, reason=f"post-lock-up: {err.reason}",
                                    failure=err.failure)

@@ -31,12 +31,16 @@ def check_level(name: str) -> str:
 
 
 def lock_state(result: Deployment) -> LockState:
-    """The post-lock-up initial state (eq 14) of a locked result of a derived level.
+    """The post-lock-up initial state (eq 14) of a locked result of a derived level, from the
+    state its record keeps (``info["state_lock"]``)."""
+    return _lock_state(result, result.info["state_lock"])
 
-    The axial tip displacement is u = -(3/5) w^2 (eq 2) at the inextensible level f4; the
+
+def _lock_state(result: Deployment, state) -> LockState:
+    """The axial tip displacement is u = -(3/5) w^2 (eq 2) at an inextensible level (f4); the
     other levels keep U = 0."""
-    theta, v, w, theta_dot, v_dot, w_dot = result.info["state_lock"]
-    u = -0.6 * w * w if result.model.startswith("f4") else 0.0
+    theta, v, w, theta_dot, v_dot, w_dot = (float(x) for x in state)
+    u = -0.6 * w * w if levels.level(result.model).inextensible else 0.0
     return LockState(tau_D=result.tau_D, theta_dot=theta_dot, v=v, v_dot=v_dot, w=w, w_dot=w_dot, u=u)
 
 
@@ -61,12 +65,13 @@ def deploy(case: Case, level: str = "f4", *, post_lock_periods: float | None = N
                                  "takes modes")
         return ritz.deploy(case, modes, post_lock_periods=post_lock_periods, tol=tol or default_tolerances("ritz"))
     levels.check_modes(lv.name, modes)
-    from .solve import deploy as _deploy_phase
+    from .solve import deploy_phase
 
-    result = _deploy_phase(case, lv.name, tol or default_tolerances(lv.name))
+    phase = deploy_phase(case, lv.name, tol or default_tolerances(lv.name))
+    result = phase.result
     if post_lock_periods is None or not result.locked:
         return result
-    pl = post_lock(case, lock_state(result), n_modes=DEFAULT_N_MODES if n_modes is _DEFAULT else n_modes,
+    pl = post_lock(case, _lock_state(result, phase.state), n_modes=DEFAULT_N_MODES if n_modes is _DEFAULT else n_modes,
                    periods=post_lock_periods)
     # the deployment's integration error (rtol 1e-10) is far below what is shown; the modal
     # truncation of the peak is the one estimated error

@@ -119,8 +119,22 @@ _REASON = {
 }
 
 
+@dataclass(frozen=True)
+class Phase:
+    """A reduced level's deployment and its whole state at lock-up (positions, then rates: the
+    start of the post-lock-up phase); ``state`` is None unless the result is locked."""
+
+    result: Deployment
+    state: np.ndarray | None = None
+
+
 def deploy(case: Case, level: str = "f4", tol: Tolerances = Tolerances()) -> Deployment:
     """Deployment from rest to lock-up for one level of the memo's equations."""
+    return deploy_phase(case, level, tol).result
+
+
+def deploy_phase(case: Case, level: str = "f4", tol: Tolerances = Tolerances()) -> Phase:
+    """``deploy`` with the state at lock-up (theta, v, w, theta', v', w')."""
     sid = SYSTEM_ID[(check_level(level), case.fixed_hub)]
     p = np.array([case.k, case.zeta, case.m_T, 0.0 if case.fixed_hub else case.m_R])
     return integrate_deployment(case, level, sid, p, 6, tol, lambda y: y[:3],
@@ -128,7 +142,7 @@ def deploy(case: Case, level: str = "f4", tol: Tolerances = Tolerances()) -> Dep
 
 
 def integrate_deployment(case: Case, model: str, sid: int, p: np.ndarray, n: int, tol: Tolerances,
-                         observe, info: dict | None = None, warn=None) -> Deployment:
+                         observe, info: dict | None = None, warn=None) -> Phase:
     """Run system ``sid`` (parameters p, n states, (theta, v, deflections, rates)) from rest to
     lock-up and turn the outcome into a Deployment, once for every reduced level.
 
@@ -139,8 +153,8 @@ def integrate_deployment(case: Case, model: str, sid: int, p: np.ndarray, n: int
         status, ts, ys, Fs, n_rhs = deploy_compiled(sid, p, np.zeros(n), 0.0, tol.rtol, tol.atol, tau_max,
                                                     tol.w_max, tol.max_steps)
     except ZeroDivisionError:
-        return Deployment(case, model, Status.FAILED, "the mass matrix became singular (a zero pivot)",
-                          failure=Failure.SINGULAR)
+        return Phase(Deployment(case, model, Status.FAILED, "the mass matrix became singular (a zero pivot)",
+                                failure=Failure.SINGULAR))
     t, y = float(ts[-1]), ys[-1]
     theta, v, w = (float(x) for x in observe(y))
     theta_dot = float(y[n // 2])
@@ -150,20 +164,24 @@ def integrate_deployment(case: Case, model: str, sid: int, p: np.ndarray, n: int
     if status != LOCKED:
         reason = _REASON[status].format(t=t, w=w, td=theta_dot, **{**dataclasses.asdict(tol), "tau_max": tau_max})
         if status == NO_LOCKUP:
-            return Deployment(case, model, Status.NO_LOCKUP, reason, histories=hist, warnings=warnings, info=info)
+            return Phase(Deployment(case, model, Status.NO_LOCKUP, reason, histories=hist, warnings=warnings,
+                                    info=info))
         failure = Failure.SOLVER if status == TOO_MANY_STEPS else Failure.BLOW_UP
-        return Deployment(case, model, Status.FAILED, reason, histories=hist, failure=failure,
-                          warnings=warnings, info=info)
+        return Phase(Deployment(case, model, Status.FAILED, reason, histories=hist, failure=failure,
+                                warnings=warnings, info=info))
     try:
         check_lock_rate(theta_dot, 1e3 * tol.atol)
     except RunFailure as err:
-        return Deployment(case, model, Status.FAILED, err.reason, histories=hist, failure=err.failure, info=info)
+        return Phase(Deployment(case, model, Status.FAILED, err.reason, histories=hist, failure=err.failure,
+                                info=info))
     fragile = fragile_passage(hist)
-    return Deployment(case, model, Status.LOCKED, "theta reached pi/2", tau_D=t, w_lock=w,
-                      theta_dot_lock=theta_dot, v_lock=v, histories=hist,
-                      warnings=warnings + ((fragile,) if fragile else ()),
-                      info={**info, "state_lock": [float(x) for x in y], "rtol": tol.rtol, "atol": tol.atol,
-                            "n_steps": int(len(ts) - 1), "n_rhs": int(n_rhs), "tau_max": tau_max})
+    # the state at lock-up is also in the record, which the JSON output shows
+    result = Deployment(case, model, Status.LOCKED, "theta reached pi/2", tau_D=t, w_lock=w,
+                        theta_dot_lock=theta_dot, v_lock=v, histories=hist,
+                        warnings=warnings + ((fragile,) if fragile else ()),
+                        info={**info, "state_lock": [float(x) for x in y], "rtol": tol.rtol, "atol": tol.atol,
+                              "n_steps": int(len(ts) - 1), "n_rhs": int(n_rhs), "tau_max": tau_max})
+    return Phase(result, np.array(y, dtype=float))
 
 
 def _histories(ts, ys, Fs, dtau, observe):

@@ -230,7 +230,7 @@ def test_singular_mass_matrix_is_a_failure_with_its_reason():
     with pytest.raises(ParameterError, match="m_T must be at most 1e.08"):
         Case(1.0, m_T=1e16)
     p = np.array([1.0, 0.0, 1e16, 0.0])           # k, zeta, m_T, m_R (fixed hub)
-    d = integrate_deployment(Case(1.0), "f4", SYSTEM_ID[("f4", True)], p, 6, Tolerances(), lambda y: y[:3])
+    d = integrate_deployment(Case(1.0), "f4", SYSTEM_ID[("f4", True)], p, 6, Tolerances(), lambda y: y[:3]).result
     assert d.status is Status.FAILED and "singular" in d.reason
 
 
@@ -262,3 +262,24 @@ def test_compiled_cache_is_emptied_when_the_right_hand_sides_change(tmp_path):
     assert (Path(real.cache_path) / "integrate.callees.sha256").read_text() == \
         hashlib.sha256(b"".join((Path(I.__file__).parent / f).read_bytes()
                                 for f in ("_generated.py", "ritz_equations.py"))).hexdigest()
+
+
+def test_the_lock_up_state_is_the_results_and_u_follows_the_registry():
+    """deploy_phase hands the post-lock-up phase the state at lock-up as a record: theta = pi/2 and
+    the result's w_lock, theta'_lock, v_lock; the axial tip displacement of the start (eq 14) is
+    u = -(3/5) w^2 (eq 2) exactly at the levels the registry calls inextensible (f4 and its printed
+    form), 0 elsewhere."""
+    from boomdeploy.reduced import level, lock_state
+    from boomdeploy.reduced.solve import deploy_phase
+
+    case = Case(1.0, m_T=0.5, m_R=2.0, zeta=0.05)
+    for name in ("linear", "f3", "f4", "f4-printed"):
+        phase = deploy_phase(case, name)
+        d, y = phase.result, phase.state
+        assert d.locked and y.shape == (6,)
+        assert y[0] == pytest.approx(np.pi / 2, abs=1e-9)
+        assert (y[1], y[2], y[3]) == (d.v_lock, d.w_lock, d.theta_dot_lock)
+        u = lock_state(d).u
+        assert u == (-0.6 * d.w_lock ** 2 if name.startswith("f4") else 0.0)
+        assert level(name).inextensible == name.startswith("f4")
+    assert deploy_phase(Case(1.0), "f4", Tolerances(tau_max=0.1)).state is None    # not locked: no state
