@@ -231,7 +231,28 @@ def _locate(sid, p, t, y, f0, h, K, y_out):
     return x, iters, True
 
 
-@njit(cache=True, nogil=True)   # the CLI waits for it in a thread that hears Ctrl-C (cli._in_a_thread)
+@njit(cache=True, nogil=True)
+def _finite(y):
+    for i in range(y.size):
+        if not math.isfinite(y[i]):
+            return False
+    return True
+
+
+@njit(cache=True, nogil=True)
+def _doubled(ts, ys, Fs, m):
+    """The step buffers at twice their length, the first m rows kept."""
+    cap = 2 * ts.size
+    ts2 = np.empty(cap)
+    ys2 = np.empty((cap, ys.shape[1]))
+    Fs2 = np.zeros((cap, Fs.shape[1], Fs.shape[2]))
+    ts2[:m] = ts[:m]
+    ys2[:m] = ys[:m]
+    Fs2[:m] = Fs[:m]
+    return ts2, ys2, Fs2
+
+
+@njit(cache=True, nogil=True)   # the CLI waits for it in a thread that hears Ctrl-C (cli/commands.py)
 def deploy_compiled(sid, p, y0, t0, rtol, atol, tau_max, w_max, max_steps, detect_lock=True):
     """Integrate from state y0 at t0 (rest: zeros at 0) to the lock-up event theta = pi/2, or
     (detect_lock False: the post-lock-up phase) to tau_max.
@@ -240,10 +261,9 @@ def deploy_compiled(sid, p, y0, t0, rtol, atol, tau_max, w_max, max_steps, detec
     point where integration stopped), the states there, and each step's dense-output terms.
     """
     n = y0.size
-    cap = 256
-    ts = np.empty(cap)
-    ys = np.empty((cap, n))
-    Fs = np.zeros((cap, _NP, n))
+    ts = np.empty(256)
+    ys = np.empty((256, n))
+    Fs = np.zeros((256, _NP, n))
     y = y0.copy()
     f0 = np.empty(n)
     _f(sid, y, p, f0)
@@ -272,21 +292,11 @@ def deploy_compiled(sid, p, y0, t0, rtol, atol, tau_max, w_max, max_steps, detec
         if err > 1.0:
             h *= max(0.2, 0.9 * err ** (-1.0 / 8.0))
             continue
-        fin = True
-        for i in range(n):
-            fin = fin and math.isfinite(y_new[i])
-        if not fin:
+        if not _finite(y_new):
             status = NOT_FINITE
             break
-        if m == cap:
-            cap *= 2
-            ts2 = np.empty(cap)
-            ys2 = np.empty((cap, n))
-            Fs2 = np.zeros((cap, _NP, n))
-            ts2[:m] = ts[:m]
-            ys2[:m] = ys[:m]
-            Fs2[:m] = Fs[:m]
-            ts, ys, Fs = ts2, ys2, Fs2
+        if m == ts.size:
+            ts, ys, Fs = _doubled(ts, ys, Fs, m)
         F = Fs[m - 1]
         _dense(sid, p, y, y_new, h, K, F)
         n_rhs += _NX - _NS - 1

@@ -41,10 +41,11 @@ The latch stops theta instantly but the velocity field is continuous; the -s the
 converges only algebraically (terms ~ 1/n^2, tail of the peak ~ 1/N; measured in the tests).
 
 The memo's "rigid deployment, then flexible" variant (fig 9, dashed) is the LockState with
-w = w_dot = u = 0 and the rigid-boom theta_dot, v, v_dot (``closed_form.rigid_lock`` gives them
-in closed form for an undamped deployment, the ``rigid`` level for any).  Then W(., tau_D) is uniform (= v), W_tau(., tau_D) is
-linear in s, neither depends on k, and M_R(tau) = sqrt(k) F(sqrt(H1/k) (tau - tau_D)) with F
-independent of k: the peak root moment scales exactly as sqrt(k), as the memo states.
+w = w_dot = u = 0 and the rigid-boom theta_dot, v, v_dot (``closed_form.rigid_lock`` gives them in
+closed form for an undamped deployment, the ``rigid`` level for any).  Then W(., tau_D) = v is
+uniform, W_tau(., tau_D) linear in s, neither depends on k, and M_R(tau) = sqrt(k) F(sqrt(H1/k)
+(tau - tau_D)) with F independent of k: the peak root moment scales exactly as sqrt(k), as the memo
+states.
 """
 from __future__ import annotations
 
@@ -62,10 +63,9 @@ __all__ = ["LockState", "Modes", "modes", "post_lock", "DEFAULT_N_MODES"]
 
 # Modes of the peak root moment.  The peak converges from below like C/N (the root-slope mismatch
 # of the -s theta_dot initial velocity, see the module docstring; a free hub adds beating): the
-# plain sum is 0.5 % low at N = 60 for m_T = 2,
-# k = 0.2.  So without a given N the modes are chosen to a tolerance: N = 60, 120, 240 until the
-# estimated error of the peak (see _estimate) is within MODAL_TOL of it (measured over m_T 0.25-5,
-# m_R 0.5-inf in bench/convergence_postlock.py and docs/errata.md, E7).
+# plain sum is 0.5 % low at N = 60 for m_T = 2, k = 0.2.  So without a given N the modes are chosen
+# to a tolerance: N = 60, 120, 240 until the estimated error of the peak (see _estimate) is within
+# MODAL_TOL of it (measured over m_T 0.25-5, m_R 0.5-inf: bench/convergence_postlock.py, errata E7).
 MODAL_TOL = 1e-3
 N_MODES_START = 60
 N_MODES_MAX = 240
@@ -105,8 +105,7 @@ class LockState:
 
     def displacement(self, s):
         """W(s, tau_D) = v + w phi_dep(s)."""
-        s = np.asarray(s, dtype=float)
-        return self.v + self.w * _phi_dep(s)
+        return self.v + self.w * _phi_dep(np.asarray(s, dtype=float))
 
     def velocity(self, s):
         """W_tau(s, tau_D) = v_dot + w_dot phi_dep(s) - s (1 + u) theta_dot (y-velocity of point s)."""
@@ -118,10 +117,7 @@ def _phi_dep(s):
     return 0.5 * s * s * (3.0 - s)
 
 
-# --------------------------------------------------------------------------------------------
-# Modes
-#
-# phi(s) = A cos(b s) + B sin(b s) + C exp(-b s) + D exp(-b (1 - s)): the growing cosh/sinh are
+# Modes.  phi(s) = A cos(b s) + B sin(b s) + C exp(-b s) + D exp(-b (1 - s)): the growing cosh/sinh are
 # replaced by the two decaying exponentials so every basis function is bounded by 1 on [0, 1];
 # with derivatives scaled by b^-j and the shear rows by 1/(1 + |mu| b) the 4x4 boundary matrix has
 # O(1) entries and a determinant that stays O(1) between its zeros for any b (no overflow, no
