@@ -16,28 +16,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-
-class ParameterError(ValueError):
-    """A case or option that is out of its domain; the message names the parameter."""
-
-
-def real(name: str, value, allow_inf: bool = False) -> float:
-    """``value`` as a float, or a ParameterError naming ``name`` (no bools, no text, no nan)."""
-    if isinstance(value, (bool, str, bytes)):   # "3" in a TOML file is text: a slip, not a number
-        raise ParameterError(f"{name} must be a number, got {value!r}")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be a number, got {value!r}") from None
-    except OverflowError:   # an integer beyond a float (a TOML integer of 400 digits)
-        raise ParameterError(f"{name} must be a number within a float's range, got an integer of "
-                             f"{len(str(abs(value)))} digits") from None
-    if math.isnan(x):
-        raise ParameterError(f"{name} must be a finite number, got nan")
-    if math.isinf(x) and not allow_inf:
-        raise ParameterError(f"{name} must be finite, got {x}")
-    return x
-
+from .checks import ParameterError, nonnegative, positive, real  # noqa: F401  (all importable from here: every layer does)
+from .units import Scales
+from .units import UNITS, unit  # noqa: F401  deprecated alias, issue 23 (boomdeploy.units)
 
 REPRESENTABLE = (2.0**-511, 2.0**511)
 """The range of a case's nonzero parameters (about 1.5e-154 to 6.7e153): within it the product
@@ -52,20 +33,6 @@ def representable(name: str, x: float, zero: bool = False) -> float:
     if not (lo <= abs(x) <= hi or (zero and x == 0)):
         raise ParameterError(f"{name} must be {'0 or ' if zero else ''}within [{lo:.3g}, {hi:.3g}] in magnitude: "
                              f"beyond it products and ratios of two parameters leave double precision, got {x:g}")
-    return x
-
-
-def positive(name: str, value, allow_inf: bool = False) -> float:
-    x = real(name, value, allow_inf)
-    if x <= 0:
-        raise ParameterError(f"{name} must be > 0, got {x}")
-    return x
-
-
-def nonnegative(name: str, value) -> float:
-    x = real(name, value)
-    if x < 0:
-        raise ParameterError(f"{name} must be >= 0, got {x}")
     return x
 
 
@@ -156,23 +123,6 @@ class Case:
         return cls(k=d["k"], m_T=d["m_T"], m_R=float(d["m_R"]), zeta=d["zeta"])
 
 
-UNITS = ("time", "length", "rate", "moment", "energy", "force", "mass", "linear_momentum", "angular_momentum")
-"""The kinds of quantity a scale converts (an angle needs none)."""
-
-
-def unit(kind: str, time: float, length: float, moment: float) -> float:
-    """The size of one unit of ``kind`` in a unit system whose time, length and moment units are
-    given (the memo's: 1/omega_p, L, EI/L).  Energy is a moment (N m = J), force moment / length,
-    mass moment time^2 / length^2, linear momentum moment time / length, angular momentum moment
-    time, rate 1 / time.  Used by SIBoom and by a scenario's Scales, so both convert alike."""
-    units = {"time": time, "length": length, "rate": 1.0 / time, "moment": moment, "energy": moment,
-             "force": moment / length, "mass": moment * time**2 / length**2,
-             "linear_momentum": moment * time / length, "angular_momentum": moment * time}
-    if kind not in units:
-        raise ParameterError(f"unit kind must be one of {', '.join(UNITS)}, got {kind!r}")
-    return units[kind]
-
-
 @dataclass(frozen=True)
 class SIBoom:
     """One boom of the symmetric pair in SI units; ``case`` gives its nondimensional Case.
@@ -180,12 +130,12 @@ class SIBoom:
     EI [N m^2], L [m], m_boom [kg], m_tip [kg], m_hub_half [kg] (half the hub mass, inf for a
     fixed hub), kbar [N m/rad], c [N m s/rad].
 
-    The memo's nondimensional answers come back in SI through the unit system time 1/omega_p,
-    length L, moment EI/L (``unit``): ``si(x, kind)`` (and the named ones: seconds for tau,
-    metres for w/L, v/L or a position over L, radians_per_second for dtheta/dtau, newton_metres
-    for M_R, joules for an energy over EI/L, newtons for a force over EI/L^2) and
-    ``nondimensional(x, kind)`` the way back; ``scales`` is the same unit system as a scenario's
-    Scales, so an SI scenario's nondimensional outputs are the memo's (models.si_scenario).
+    The memo's nondimensional answers come back in SI through its unit system ``scales`` (time
+    1/omega_p, length L, moment EI/L; boomdeploy.units): ``si(x, kind)`` (and the named ones:
+    seconds for tau, metres for w/L, v/L or a position over L, radians_per_second for dtheta/dtau,
+    newton_metres for M_R, joules for an energy over EI/L, newtons for a force over EI/L^2) and
+    ``nondimensional(x, kind)`` the way back.  A scenario converts by the same Scales, so an SI
+    scenario's nondimensional outputs are the memo's (models.si_scenario).
     """
 
     EI: float
@@ -224,17 +174,22 @@ class SIBoom:
                     m_R=self.m_hub_half / self.m_boom,
                     zeta=self.c * self.omega_p / (2.0 * self.kbar))
 
-    def unit(self, kind: str) -> float:
-        """One nondimensional unit of ``kind`` in SI (time 1/omega_p, length L, moment EI/L)."""
-        return unit(kind, 1.0 / self.omega_p, self.L, self.moment_scale)
+    @property
+    def scales(self) -> Scales:
+        """The memo's unit system in SI (time 1/omega_p, length L, moment EI/L), a scenario's Scales."""
+        return Scales(time=1.0 / self.omega_p, length=self.L, moment=self.moment_scale)
 
-    def si(self, x, kind: str):
+    def unit(self, kind: str | None) -> float:
+        """One nondimensional unit of ``kind`` (None: an angle) in SI."""
+        return self.scales.unit(kind)
+
+    def si(self, x, kind: str | None):
         """A nondimensional value (or array) of ``kind`` in SI units."""
-        return x * self.unit(kind)
+        return self.scales.dimensional(x, kind)
 
-    def nondimensional(self, x, kind: str):
+    def nondimensional(self, x, kind: str | None):
         """An SI value (or array) of ``kind`` in the memo's units."""
-        return x / self.unit(kind)
+        return self.scales.nondimensional(x, kind)
 
     def seconds(self, tau):
         """Time in seconds for nondimensional time tau (eq 5)."""
@@ -259,13 +214,6 @@ class SIBoom:
     def newtons(self, F):
         """Newtons for a force over EI/L^2."""
         return self.si(F, "force")
-
-    @property
-    def scales(self):
-        """The scenario Scales of this unit system (time 1/omega_p, length L, moment EI/L)."""
-        from .scenario import Scales   # scenario imports this module
-
-        return Scales(time=1.0 / self.omega_p, length=self.L, moment=self.moment_scale)
 
     @classmethod
     def from_case(cls, case: Case, EI: float, L: float, m_boom: float) -> "SIBoom":

@@ -128,8 +128,9 @@ def api_tree() -> Path:
     if top.exists():
         shutil.rmtree(top)
     pkg.mkdir(parents=True)
-    for f in (ROOT / "boomdeploy").glob("*.py"):
-        (pkg / f.name).symlink_to(f)
+    for f in (ROOT / "boomdeploy").iterdir():       # its modules and subpackages (scenario/, ...)
+        if f.suffix == ".py" or (f / "__init__.py").is_file():
+            (pkg / f.name).symlink_to(f, target_is_directory=f.is_dir())
     for sub in ("reduced", "models", "compare"):
         (pkg / sub).symlink_to(ROOT / sub, target_is_directory=True)
     return top

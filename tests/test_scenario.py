@@ -487,6 +487,34 @@ def test_verlet_refuses_what_it_cannot_solve(make, name):
         make()
 
 
+PARTS = {"fixed": S.FixedHub(), "guided": S.GuidedHub(mass=1.0), "free": S.FreeHub(mass=1.0, inertia=1.0),
+         "prescribed": S.PrescribedHub(y="0.1*t"), "rigid": S.RigidLatch(), "spring": S.SpringLatch(stiffness=10.0),
+         "none": S.NoLatch()}
+
+
+def test_every_hub_and_latch_kind_declares_whether_it_is_constrained():
+    assert set(PARTS) == set(S.HUBS) | set(S.LATCHES)                  # a new kind is added here too
+    assert [k for k, c in S.HUBS.items() if c.constrained] == ["guided", "prescribed"]
+    assert [k for k, c in S.LATCHES.items() if c.constrained] == ["rigid"]
+
+
+@pytest.mark.parametrize("kind", sorted(PARTS))
+def test_verlet_takes_exactly_the_parts_that_need_no_constraint(kind):
+    """The explicit method's check reads the parts' declaration, not their types."""
+    part = PARTS[kind]
+    hub, latch = (part, S.NoLatch()) if type(part) in S.HUBS.values() else (S.FixedHub(), part)
+
+    def make():
+        return S.Scenario(hub=hub, booms=(boom(latch=latch),), end=S.End(1.0), solver=S.Solver(method="verlet"))
+
+    if not part.constrained:
+        assert make().solver.explicit
+        return
+    where = r"the hub must be fixed or free, got" if part is hub else r"boom\[0\]\.latch: .* a rigid latch cannot engage"
+    with pytest.raises(ParameterError, match=where):
+        make()
+
+
 def test_verlet_refuses_an_unstable_step():
     from boomdeploy.models.outputs import simulate_scenario
 
