@@ -1,41 +1,18 @@
-"""Files that carry what made them: atomic writes, CSV and Markdown tables with provenance; paths
-checked writable before the work that fills them."""
+"""Files that carry what made them: CSV and Markdown tables with provenance, written atomically
+(boomdeploy.atomic); paths checked writable before the work that fills them."""
 from __future__ import annotations
 
 import csv
 import io
 import json
 import math
-import os
 import tempfile
-from dataclasses import dataclass
 from pathlib import Path
 
+from ..atomic import atomic_write
 from ..case import ParameterError
 from ..provenance import stamp
-
-
-def atomic_write(path: Path, text: str | bytes) -> None:
-    """Write text (or bytes) so that the file is either the old one or the whole new one, never half.
-    An OSError names ``path``, not the temporary file beside it."""
-    path = Path(path)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    except OSError as err:
-        raise OSError(err.errno, f"cannot write {path}: {err.strerror}") from None
-    try:
-        with os.fdopen(fd, "wb" if isinstance(text, bytes) else "w") as f:
-            f.write(text)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)       # mkstemp makes 0600; a result file is for others too
-        os.replace(tmp, path)
-    except BaseException as err:
-        os.unlink(tmp)
-        if isinstance(err, OSError):
-            raise OSError(err.errno, f"cannot write {path}: {err.strerror}") from None
-        raise
+from ..scenario.results import ScenarioFiles, scenario_record, write_scenario  # noqa: F401  deprecated alias, issue 23
 
 
 def check_folder(name: str, folder) -> Path:
@@ -141,61 +118,3 @@ def write_table(path: Path, rows: list[dict], meta: dict, title: str = "boomdepl
     else:
         raise ValueError(f"table files end in .csv or .md, got {path.name}")
     return path
-
-
-def scenario_record(result, nondimensional: bool = False) -> dict:
-    """What ``boomdeploy simulate --json`` prints: a scenario's summary (ScenarioResult.summary)
-    with what made it, the scenario itself as its TOML table (``parameters``; a Python function
-    law by its name, scenario.to_dict) and the provenance stamp."""
-    from ..scenario import to_dict
-
-    return {**result.summary(nondimensional), "parameters": to_dict(result.scenario, name_functions=True),
-            "provenance": stamp()}
-
-
-@dataclass(frozen=True)
-class ScenarioFiles:
-    """What ``write_scenario`` wrote: the histories, the summary and the shapes (None: none)."""
-
-    csv: Path
-    json: Path
-    shapes: Path | None
-
-
-def write_scenario(result, base, *, nondimensional: bool = False, every: float | None = None,
-                   label: str | None = None) -> ScenarioFiles:
-    """A scenario's run as BASE.csv (its histories after two comment lines: the provenance stamp,
-    with the units, and the scenario's parameters), BASE.json (``scenario_record``) and, where the
-    result has boom shapes (simulate_scenario's shapes_at), BASE_shapes.csv (t, boom, node, x, y;
-    the same two comment lines; one left by an earlier run is removed where this one has none).
-    every: one CSV row per interval (in the t column's unit, ScenarioResult.sampled), the summary
-    still from every step; label: what made the file, on the provenance line (default
-    "write_scenario NAME"; the CLI's "simulate FILE.toml")."""
-    base = Path(base)
-    record = scenario_record(result, nondimensional)
-    units = ", outputs nondimensional (over the scenario's scales)" if nondimensional else ""
-    head = (f"# boomdeploy {label or 'write_scenario ' + base.name}{units}: {json.dumps(record['provenance'])}\n"
-            f"# parameters: {json.dumps(record['parameters'])}\n")
-    sampled = result if every is None else result.sampled(every * (result.scenario.scales.time if nondimensional
-                                                                   else 1.0))
-    cols = sampled.columns(nondimensional)
-    tables = [(".csv", list(cols), zip(*(c.tolist() for c in cols.values())))]
-    if result.shapes:
-        T, L = (result.scenario.scales.time, result.scenario.scales.length) if nondimensional else (1.0, 1.0)
-        tables.append(("_shapes.csv", ["t", "boom", "node", "x", "y"],
-                       [(s.t / T, s.boom, i, x / L, y / L) for s in result.shapes
-                        for i, (x, y) in enumerate(zip(s.x.tolist(), s.y.tolist()))]))
-    paths = {}
-    for suffix, header, rows in tables:
-        text = io.StringIO()
-        text.write(head)
-        w = csv.writer(text, lineterminator="\n")   # the comment lines' ending (csv's default is CRLF)
-        w.writerow(header)
-        w.writerows(rows)
-        paths[suffix] = base.with_name(base.name + suffix)
-        atomic_write(paths[suffix], text.getvalue())
-    if not result.shapes:
-        base.with_name(base.name + "_shapes.csv").unlink(missing_ok=True)
-    out = ScenarioFiles(csv=paths[".csv"], json=base.with_name(base.name + ".json"), shapes=paths.get("_shapes.csv"))
-    atomic_write(out.json, json.dumps(record, indent=2) + "\n")
-    return out

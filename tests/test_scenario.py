@@ -140,12 +140,15 @@ def test_a_prescribed_hub_motion_that_fails_mid_run_names_itself():
 
 
 def test_a_run_is_saved_from_python_with_what_made_it(tmp_path):
-    """compare.files.write_scenario: what `simulate --out` writes, from the API; a Python law is
+    """scenario.write_scenario: what `simulate --out` writes, from the API; a Python law is
     recorded by its name (it has no TOML form), an expression by its text."""
     import json
 
-    from boomdeploy.compare.files import write_scenario
+    from boomdeploy.compare import files as compare_files
     from boomdeploy.models.outputs import simulate_scenario
+
+    assert compare_files.write_scenario is S.write_scenario        # its former home, a deprecated alias
+    write_scenario = S.write_scenario
 
     def push(theta, theta_dot, t):
         return 1.0 - theta

@@ -23,7 +23,8 @@ docs/schema.md, "Scenario files".
 
 The modules: ``laws`` (expressions, their whitelist and time limit), ``parts`` (hubs, drives,
 latches and their registries HUBS, DRIVES, LATCHES), ``boom``, ``records`` (End, Solver,
-Scenario), and ``files`` (TOML); every public name is importable from here.
+Scenario), ``files`` (TOML) and ``results`` (a run's CSV and JSON files); every public name is
+importable from here.
 """
 from ..checks import ParameterError, nonnegative, positive, real
 from ..units import MAGNITUDE, Scales, unit
@@ -35,12 +36,13 @@ from .parts import (ANGLE_LIMIT, DRIVES, HUBS, LATCHES, LAW_VARIABLES, REST, STO
                     FixedHub, FreeHub, GuidedHub, Hub, LawDrive, Latch, NoDrive, NoLatch, PrescribedHub, RigidLatch,
                     SpringDrive, SpringLatch, StopDrive, TorqueDrive)
 from .records import EVENTS, METHODS, End, Scenario, Solver
+from .results import ScenarioFiles, scenario_record, write_scenario
 
 __all__ = ["ANGLE_LIMIT", "Boom", "BoomState", "DRIVES", "Drive", "EVENTS", "EXPRESSION_LIMIT", "End", "Expression",
            "FixedHub", "FreeHub", "GuidedHub", "HUBS", "Hub", "LATCHES", "LAW_TIME_LIMIT", "LAW_TIME_LIMIT_MAX",
            "LAW_VARIABLES", "Latch", "LawDrive", "LawFailure", "MAGNITUDE", "METHODS", "NAMES", "N_EL_MAX", "NoDrive",
            "NoLatch", "ParameterError", "PrescribedHub", "REST", "ROOT_LIMIT", "RigidLatch", "SCENARIO_FILE_LIMIT",
-           "STOP_WIDTH_MIN", "Scales", "Scenario", "ScenarioError", "Solver", "SpringDrive",
+           "STOP_WIDTH_MIN", "Scales", "Scenario", "ScenarioError", "ScenarioFiles", "Solver", "SpringDrive",
            "SpringLatch", "StopDrive", "TorqueDrive", "dumps", "evaluating", "from_dict", "interrupt",
-           "law_time_limit", "loads", "nonnegative", "positive", "read", "real", "to_dict", "unit",
-           "write"]
+           "law_time_limit", "loads", "nonnegative", "positive", "read", "real", "scenario_record", "to_dict", "unit",
+           "write", "write_scenario"]
