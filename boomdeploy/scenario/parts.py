@@ -38,6 +38,8 @@ def _expression(obj, name, variables, where):
 
 
 def vector(name, value, unit=False):
+    """``value`` as a pair of floats (x, y), normalised to length 1 with ``unit``, or a
+    ParameterError naming ``name``."""
     try:
         x, y = (real(name, c) for c in value)
     except (TypeError, ValueError):
