@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .checks import ParameterError, nonnegative, positive, real  # noqa: F401  (all importable from here: every layer does)
+from .checks import ParameterError, nonnegative, positive, real  # noqa: F401  (every layer imports them from here)
 from .units import Scales
 from .units import UNITS, unit  # noqa: F401  deprecated alias, issue 23 (boomdeploy.units)
 

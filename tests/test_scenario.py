@@ -27,6 +27,23 @@ def boom(**kw):
 
 # --- the description ---------------------------------------------------------------------------
 
+def test_the_package_re_exports_every_public_name_of_its_modules():
+    """``S.<name>`` for everything a module of boomdeploy/scenario/ defines without an underscore
+    (the former single module's names all stay reachable so)."""
+    import ast
+    import importlib
+
+    folder = Path(S.__file__).parent
+    for path in sorted(folder.glob("[!_]*.py")):
+        module = importlib.import_module(f"boomdeploy.scenario.{path.stem}")
+        tree = ast.parse(path.read_text())
+        defined = [n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))]
+        defined += [t.id for n in tree.body if isinstance(n, ast.Assign) for t in n.targets if isinstance(t, ast.Name)]
+        for name in (n for n in defined if not n.startswith("_")):
+            assert name in S.__all__ and getattr(S, name) is getattr(module, name), (path.name, name)
+    assert {"FixedHub", "HUBS", "LATCHES", "Boom", "read", "Scales", "write_scenario"} <= set(S.__all__)
+
+
 @pytest.mark.parametrize("make, name", [
     (lambda: boom(length=-1.0), r"boom\[0\]\.length"),
     (lambda: boom(EI=float("nan")), r"boom\[0\]\.EI"),

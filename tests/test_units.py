@@ -45,7 +45,8 @@ def test_the_siboom_converts_by_its_scales_the_memo_units():
     assert (s.time, s.length, s.moment) == (1.0 / BOOM.omega_p, BOOM.L, BOOM.EI / BOOM.L)
     for kind in U.UNITS:
         assert BOOM.unit(kind) == s.unit(kind)
-        assert BOOM.si(2.5, kind) == s.dimensional(2.5, kind) and BOOM.nondimensional(2.5, kind) == s.nondimensional(2.5, kind)
+        assert BOOM.si(2.5, kind) == s.dimensional(2.5, kind)
+        assert BOOM.nondimensional(2.5, kind) == s.nondimensional(2.5, kind)
     assert (BOOM.seconds(1.0), BOOM.metres(1.0), BOOM.newton_metres(1.0)) == (s.time, s.length, s.moment)
 
 

@@ -34,7 +34,7 @@ from .laws import (EXPRESSION_LIMIT, LAW_TIME_LIMIT, LAW_TIME_LIMIT_MAX, NAMES, 
                    evaluating, interrupt, law_time_limit)
 from .parts import (ANGLE_LIMIT, DRIVES, HUBS, LATCHES, LAW_VARIABLES, REST, STOP_WIDTH_MIN, BoomState, Drive,
                     FixedHub, FreeHub, GuidedHub, Hub, LawDrive, Latch, NoDrive, NoLatch, PrescribedHub, RigidLatch,
-                    SpringDrive, SpringLatch, StopDrive, TorqueDrive)
+                    SpringDrive, SpringLatch, StopDrive, TorqueDrive, vector)
 from .records import EVENTS, METHODS, End, Scenario, Solver
 from .results import ScenarioFiles, scenario_record, write_scenario
 
@@ -45,4 +45,4 @@ __all__ = ["ANGLE_LIMIT", "Boom", "BoomState", "DRIVES", "Drive", "EVENTS", "EXP
            "STOP_WIDTH_MIN", "Scales", "Scenario", "ScenarioError", "ScenarioFiles", "Solver", "SpringDrive",
            "SpringLatch", "StopDrive", "TorqueDrive", "dumps", "evaluating", "from_dict", "interrupt",
            "law_time_limit", "loads", "nonnegative", "positive", "read", "real", "scenario_record", "to_dict", "unit",
-           "write", "write_scenario"]
+           "vector", "write", "write_scenario"]
