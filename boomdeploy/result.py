@@ -285,7 +285,7 @@ KINDS = {"theta": None, "theta_dot": "rate", "w": "length", "tip_x_hub": "length
          "kinetic_energy": "energy", "strain_energy": "energy", "spring_energy": "energy",
          "P_x": "linear_momentum", "P_y": "linear_momentum", "H": "angular_momentum"}
 """Every output of a scenario's run (models/outputs.py) by base name, with the kind of unit that
-makes it nondimensional (boomdeploy.case.unit; None: an angle)."""
+makes it nondimensional (boomdeploy.units.unit; None: an angle)."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -27,6 +27,23 @@ def boom(**kw):
 
 # --- the description ---------------------------------------------------------------------------
 
+def test_the_package_re_exports_every_public_name_of_its_modules():
+    """``S.<name>`` for everything a module of boomdeploy/scenario/ defines without an underscore
+    (the former single module's names all stay reachable so)."""
+    import ast
+    import importlib
+
+    folder = Path(S.__file__).parent
+    for path in sorted(folder.glob("[!_]*.py")):
+        module = importlib.import_module(f"boomdeploy.scenario.{path.stem}")
+        tree = ast.parse(path.read_text())
+        defined = [n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))]
+        defined += [t.id for n in tree.body if isinstance(n, ast.Assign) for t in n.targets if isinstance(t, ast.Name)]
+        for name in (n for n in defined if not n.startswith("_")):
+            assert name in S.__all__ and getattr(S, name) is getattr(module, name), (path.name, name)
+    assert {"FixedHub", "HUBS", "LATCHES", "Boom", "read", "Scales", "write_scenario"} <= set(S.__all__)
+
+
 @pytest.mark.parametrize("make, name", [
     (lambda: boom(length=-1.0), r"boom\[0\]\.length"),
     (lambda: boom(EI=float("nan")), r"boom\[0\]\.EI"),
@@ -140,12 +157,15 @@ def test_a_prescribed_hub_motion_that_fails_mid_run_names_itself():
 
 
 def test_a_run_is_saved_from_python_with_what_made_it(tmp_path):
-    """compare.files.write_scenario: what `simulate --out` writes, from the API; a Python law is
+    """scenario.write_scenario: what `simulate --out` writes, from the API; a Python law is
     recorded by its name (it has no TOML form), an expression by its text."""
     import json
 
-    from boomdeploy.compare.files import write_scenario
+    from boomdeploy.compare import files as compare_files
     from boomdeploy.models.outputs import simulate_scenario
+
+    assert compare_files.write_scenario is S.write_scenario        # its former home, a deprecated alias
+    write_scenario = S.write_scenario
 
     def push(theta, theta_dot, t):
         return 1.0 - theta
@@ -484,6 +504,34 @@ def test_verlet_agrees_with_generalized_alpha_on_the_memos_case():
 ])
 def test_verlet_refuses_what_it_cannot_solve(make, name):
     with pytest.raises(ParameterError, match=name):
+        make()
+
+
+PARTS = {"fixed": S.FixedHub(), "guided": S.GuidedHub(mass=1.0), "free": S.FreeHub(mass=1.0, inertia=1.0),
+         "prescribed": S.PrescribedHub(y="0.1*t"), "rigid": S.RigidLatch(), "spring": S.SpringLatch(stiffness=10.0),
+         "none": S.NoLatch()}
+
+
+def test_every_hub_and_latch_kind_declares_whether_it_is_constrained():
+    assert set(PARTS) == set(S.HUBS) | set(S.LATCHES)                  # a new kind is added here too
+    assert [k for k, c in S.HUBS.items() if c.constrained] == ["guided", "prescribed"]
+    assert [k for k, c in S.LATCHES.items() if c.constrained] == ["rigid"]
+
+
+@pytest.mark.parametrize("kind", sorted(PARTS))
+def test_verlet_takes_exactly_the_parts_that_need_no_constraint(kind):
+    """The explicit method's check reads the parts' declaration, not their types."""
+    part = PARTS[kind]
+    hub, latch = (part, S.NoLatch()) if type(part) in S.HUBS.values() else (S.FixedHub(), part)
+
+    def make():
+        return S.Scenario(hub=hub, booms=(boom(latch=latch),), end=S.End(1.0), solver=S.Solver(method="verlet"))
+
+    if not part.constrained:
+        assert make().solver.explicit
+        return
+    where = r"the hub must be fixed or free, got" if part is hub else r"boom\[0\]\.latch: .* a rigid latch cannot engage"
+    with pytest.raises(ParameterError, match=where):
         make()
 
 

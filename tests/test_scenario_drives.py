@@ -10,7 +10,7 @@ from scipy.optimize import brentq
 
 from boomdeploy import Case, ParameterError, SIBoom
 from boomdeploy import scenario as S
-from boomdeploy.case import UNITS
+from boomdeploy.units import UNITS
 from boomdeploy.models import assembly as A
 from boomdeploy.models import deploy, memo_scenario, run, si_scenario
 from boomdeploy.models.outputs import simulate_scenario

@@ -102,9 +102,8 @@ def do_simulate(args) -> int:
         from ..compare.files import check_folder
 
         check_folder("--out", args.out)
-    from ..compare.files import scenario_record, write_scenario
     from ..models.outputs import simulate_scenario   # Exudyn only once the command runs
-    from ..scenario import ScenarioError
+    from ..scenario import ScenarioError, scenario_record, write_scenario
 
     shapes_at = () if args.shapes_at is None else tuple(grid_number("--shapes-at", x)
                                                         for x in items(args.shapes_at, "--shapes-at"))
