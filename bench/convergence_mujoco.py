@@ -18,7 +18,8 @@ import time
 
 from boomdeploy import Case
 from boomdeploy.compare import get_engine
-from boomdeploy.compare.mujoco_engine import Chain, MujocoEngine, _States
+from boomdeploy.compare.engines.mujoco_chain import Chain, States
+from boomdeploy.compare.engines.mujoco import MujocoEngine
 
 CASES = {"free hub, k = 1, zeta = 0.05": Case(1.0, m_R=2.0, zeta=0.05),
          "fixed hub, k = 0.3, zeta = 0.02": Case(0.3, zeta=0.02),
@@ -32,7 +33,7 @@ def peak_curvature(case: Case, n: int, dt: float) -> tuple[float, float]:
     """max |q_i| N over the hinges and the deployment (the chain's peak curvature), and the
     hinge's place s_i = (i - 1/2) / N, at step ``dt`` (the one the engine ran with)."""
     ch = Chain.build(case, n, dt)
-    S = _States(ch)
+    S = States(ch)
     iq = [ch.qpos_index(f"q{j}") for j in range(1, n + 1)]
     state, it, peak, where = S.get(), ch.qpos_index("theta"), 0.0, 0
     while True:

@@ -230,7 +230,7 @@ def _run(args) -> int:
     except ParameterError as exc:
         raise ParameterError(f"argument --model: {exc}") from None
     from .compare.engines import ExudynEngine, check_points, get_engine, safe_run
-    from .compare.plugins import as_engine
+    from .compare.engines import as_engine
 
     if args.modes is not None and args.model != "ritz":
         raise ParameterError(f"--modes applies to --model ritz only, not to {args.model!r}")
@@ -347,7 +347,7 @@ def _simulate(args) -> int:
 
 
 def _describe(engine) -> dict:
-    from .compare.plugins import describe
+    from .compare.engines import describe
 
     return describe(engine)
 

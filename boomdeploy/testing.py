@@ -16,7 +16,7 @@ def check_engine(engine, *, cases=None, reference=None, workers: int | None = 1,
                  out=None, plots: bool = False):
     """Certify ``engine`` (an engine object, a function of a Case, or an engine word)."""
     from .compare.certify import certify
-    from .compare.plugins import as_engine
+    from .compare.engines import as_engine
 
     if isinstance(engine, str):
         from .compare import get_engine

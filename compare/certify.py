@@ -48,7 +48,7 @@ from ..result import QUANTITIES, Deployment, Status
 from ..cost import check_workers
 from .engines import check_points, safe_run
 from .match import PairErrors, pair_errors, to_frame
-from .plugins import describe
+from .engines import describe
 
 
 @dataclass(frozen=True)

@@ -41,7 +41,7 @@ from .cache import Cache
 from ..cost import check_allow, check_count, check_sample, check_workers
 from .engines import Engine, check_points, point_costs, safe_run
 from .progress import Progress, counting
-from .plugins import engine_version
+from .engines import engine_version
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""The MuJoCo engine (compare/mujoco_engine.py) at small N: its geometry, its agreement with the
+"""The MuJoCo engine (compare/engines/mujoco.py, its chain mujoco_chain.py) at small N: its geometry, its agreement with the
 Exudyn model and its second-order convergence in N, the latch, and MuJoCo's silent resets."""
 import math
 
@@ -9,8 +9,8 @@ pytest.importorskip("mujoco")
 
 from boomdeploy import Case, Failure, Status  # noqa: E402
 from boomdeploy.compare import get_engine  # noqa: E402
-from boomdeploy.compare.mujoco_engine import (Chain, MujocoEngine, _captured_warnings, _States,  # noqa: E402
-                                              deploy_phase, latch, outputs)
+from boomdeploy.compare.engines.mujoco import MujocoEngine  # noqa: E402
+from boomdeploy.compare.engines.mujoco_chain import Chain, States, captured_warnings, deploy_phase, latch, outputs  # noqa: E402
 from boomdeploy.compare.schema import violations  # noqa: E402
 from boomdeploy.result import RunFailure  # noqa: E402
 
@@ -59,7 +59,7 @@ def test_latch_stops_the_root_and_keeps_the_hub_momentum():
     engine = MujocoEngine(n=6)
     ch = Chain.build(FREE, 6, engine.step(FREE))
     _, lock = deploy_phase(ch, 10.0, 2e-3, math.inf)
-    S = _States(ch)
+    S = States(ch)
     v_plus, lost = latch(ch, S, lock)
     M = ch.mass_matrix()
     i_v, i_th = ch.dof_index("v"), ch.dof_index("theta")
@@ -70,7 +70,7 @@ def test_latch_stops_the_root_and_keeps_the_hub_momentum():
 def test_mujocos_silent_reset_is_a_failure():
     ch = Chain.build(FIXED, 6, 1e-4)
     ch.data.qvel[0] = np.nan                       # MuJoCo warns and resets the state instead of failing
-    with _captured_warnings() as said, pytest.raises(RunFailure) as err:
+    with captured_warnings() as said, pytest.raises(RunFailure) as err:
         deploy_phase(ch, 1.0, 2e-3, math.inf)
     assert "QVEL" in said[0]                       # its text, kept out of MUJOCO_LOG.TXT
     assert err.value.failure is Failure.SOLVER and "mjWARN" in err.value.reason
@@ -110,7 +110,7 @@ def test_at_large_k_the_chain_converges_at_second_order_once_the_root_layer_is_r
     deflection converges at order ~2 (N = 20, 40, 60, unevenly spaced: p solves d1/d2), and the
     default N (60 at k > 3) is within the reference's bars plus the certification's allowance."""
     from boomdeploy.compare.certify import TOLERANCES
-    from boomdeploy.compare.mujoco_engine import default_hinges
+    from boomdeploy.compare.engines.mujoco import default_hinges
     from boomdeploy.compare.reference import load
     from scipy.optimize import brentq
 
