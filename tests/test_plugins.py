@@ -7,10 +7,10 @@ from importlib import metadata
 
 import pytest
 
-from boomdeploy import Case, ParameterError, Status
+from boomdeploy import Case, ParameterError, Status, words
 from boomdeploy.cli import main
 from boomdeploy.compare import Adapter, get_engine
-from boomdeploy.compare import plugins
+from boomdeploy.compare.engines import as_engine, engine_version
 
 MODULE = '''
 """A third-party engine: the exact undamped rigid pendulum, theta = (pi/2)(1 - cos(omega tau))."""
@@ -136,7 +136,7 @@ def test_engine_objects_are_held_to_the_rules_of_functions(third_party, tmp_path
     for word in ("pendmod:STEPPED:name=x", "pendmod:deploy:post_lock_periods=2"):
         with pytest.raises(ParameterError, match="is not an engine option"):
             get_engine(word)
-    version = plugins.engine_version(get_engine("pendmod:STEPPED:dt=0.02"))
+    version = engine_version(get_engine("pendmod:STEPPED:dt=0.02"))
     assert version.startswith("2.5+src")            # the module's __version__ and a hash of its source
     out = tmp_path / "rep"
     assert main(["certify", "pendmod:STEPPED:dt=0.02", "--cases", "fixed-mT1-k0.1-z0.02", "--workers", "1",
@@ -165,15 +165,15 @@ def test_the_cli_runs_a_plug_in_from_the_working_folder(third_party, capsys):
 
 
 def test_entry_point_group(monkeypatch, third_party):
-    ep = metadata.EntryPoint(name="pend", value="pendmod:deploy", group=plugins.GROUP)
-    monkeypatch.setattr(plugins.metadata, "entry_points", lambda group: [ep] if group == plugins.GROUP else [])
+    ep = metadata.EntryPoint(name="pend", value="pendmod:deploy", group=words.GROUP)
+    monkeypatch.setattr(words.metadata, "entry_points", lambda group: [ep] if group == words.GROUP else [])
     e = get_engine("pend:omega=1", post_lock_periods=2)
     assert e.name == "pend" and e(Case(0.1)).status is Status.LOCKED
     assert get_engine("f4").name == "f4"                  # built-in names win
-    shadow = metadata.EntryPoint(name="rigid", value="pendmod:deploy", group=plugins.GROUP)
-    monkeypatch.setattr(plugins.metadata, "entry_points", lambda group: [ep, shadow] if group == plugins.GROUP else [])
+    shadow = metadata.EntryPoint(name="rigid", value="pendmod:deploy", group=words.GROUP)
+    monkeypatch.setattr(words.metadata, "entry_points", lambda group: [ep, shadow] if group == words.GROUP else [])
     with pytest.warns(UserWarning, match="plug-in 'rigid' .* is shadowed by the built-in"):
-        eps = plugins.entry_points()
+        eps = words.entry_points()
     assert set(eps) == {"pend"}
 
 
@@ -184,10 +184,10 @@ def test_adapter_from_function_and_engine_objects(third_party):
     assert a.name == "pendmod:deploy" and a(Case(0.1)).tau_D == pytest.approx(3.141592653589793 / 4)
     with pytest.raises(ParameterError, match="does not take"):
         Adapter.from_function(pendmod.deploy, gamma=1)
-    mj = plugins.as_engine(get_engine("rigid"), post_lock_periods=1.0)
+    mj = as_engine(get_engine("rigid"), post_lock_periods=1.0)
     assert mj.post_lock_periods == 1.0
     with pytest.raises(ParameterError, match="no option"):
-        plugins.as_engine(get_engine("rigid"), n_el=3)
+        as_engine(get_engine("rigid"), n_el=3)
 
 
 def test_sweep_rows_carry_the_engine_version(third_party):

@@ -100,7 +100,8 @@ class MujocoEngine:
         from ...words import EngineWord, Kind
         from .registry import get_engine
 
-        return get_engine(EngineWord("mujoco", Kind.BUILTIN, tuple(options.items())), post_lock_periods=post_lock_periods)
+        word = EngineWord("mujoco", Kind.BUILTIN, tuple(options.items()))
+        return get_engine(word, post_lock_periods=post_lock_periods)
 
     @property
     def name(self) -> str:
