@@ -3,7 +3,7 @@
     python bench/bench_cost.py
 
 Prints, per engine and case: the estimated steps and CPU seconds, the solver's own step count and
-the measured seconds, and their ratios (the rates in reduced/cost.py, compare/mujoco_engine.py and
+the measured seconds, and their ratios (the rates in reduced/cost.py, compare/engines/mujoco.py and
 models/run.py come from these figures).  The estimates assume lock-up by two rigid lock-up times,
 so a ratio above 1 is expected where a case locks at about the rigid time.
 """
@@ -13,7 +13,7 @@ import time
 
 from boomdeploy import Case
 from boomdeploy.compare.engines import ReducedEngine, safe_run
-from boomdeploy.compare.mujoco_engine import MujocoEngine
+from boomdeploy.compare.engines import MujocoEngine
 from boomdeploy.reduced.cost import estimate
 
 ROWS = [(ReducedEngine("f4"), Case(k)) for k in (1e-6, 1e-3, 1.0, 100.0)] + \

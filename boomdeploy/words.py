@@ -178,30 +178,31 @@ ENGINES: tuple[BuiltIn, ...] = (
     BuiltIn("exudyn", "boomdeploy.compare.engines.exudyn:ExudynEngine", (
         Option("n_el", int, None, "elements per boom (default: refined to the accuracy target)"),
         Option("dtau", float, None, "time step in tau (default: refined to the accuracy target)"),
-        Option("full", bool, False, "both booms and the hub (default: the half model)"),
+        Option("full", bool, False, "both booms on one free hub (default: the symmetric half model)"),
         Option("estimate", bool, True, "error bars from a second discretisation"),
-        Option("tau_max", float, None, "no lock-up by then is no-lockup (default: 10 rigid lock-up times)"),
+        Option("tau_max", float, None, "no lock-up by then is no-lockup (default: Case.tau_limit, at least 10)"),
         Option("tol_tau_D", float, 1e-3, "accuracy target of tau_D"),
         Option("tol_w_lock", float, 2e-3, "accuracy target of w_lock")),
         "the full flexible multibody model on Exudyn (ANCF cables, docs/models.md)",
-        "seconds to minutes: element-steps at ~5 us (models/accuracy.py plan), its own guard inside deploy"),
+        "seconds to minutes: element-steps at ~5 us (models/accuracy.py plan; its own guard inside deploy)"),
     BuiltIn("mujoco", "boomdeploy.compare.engines.mujoco:MujocoEngine", (
         Option("n", int, None, "elastic hinges of the chain (default by k, docs/mujoco.md)"),
         Option("dt", float, None, "RK4 step in tau (default: min(1e-4, 0.25 / omega_max))"),
-        Option("tau_max", float, None, "no lock-up by then is no-lockup (default: 10 rigid lock-up times)"),
+        Option("tau_max", float, None, "no lock-up by then is no-lockup (default: Case.tau_limit, at least 10)"),
         Option("dtau_out", float, 2e-3, "spacing of the histories"),
         Option("wall_limit", float, 600.0, "wall-clock seconds before the run fails")),
         "the half model as a chain of rigid segments with elastic hinges on MuJoCo (docs/mujoco.md)",
-        "seconds: RK4 steps times hinges at ~1 us (SECONDS_PER_HINGE_STEP)"),
+        "seconds: RK4 steps times hinges at ~1 us (compare/engines/mujoco.py)"),
 )
 """The built-in engines besides the reduced levels (which ``builtins`` adds, one per level)."""
 
 
 def level_entry(level) -> BuiltIn:
     """The registry entry of a reduced level (a ``reduced.levels.Level``)."""
+    cost = "milliseconds to a minute (by N)" if "modes" in level.options else "milliseconds"
     return BuiltIn(level.name, "boomdeploy.compare.engines.reduced:ReducedEngine",
                    tuple(_LEVEL_OPTIONS[o] for o in level.options), level.doc,
-                   "milliseconds: steps of the compiled solve (reduced/cost.py)", (("level", level.name),))
+                   f"{cost}: the compiled solve's steps (reduced/cost.py)", (("level", level.name),))
 
 
 def builtins() -> tuple[BuiltIn, ...]:

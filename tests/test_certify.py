@@ -88,7 +88,7 @@ def test_the_cli_exit_status_is_the_verdict(reference, tmp_path, monkeypatch, ca
 
 
 def test_a_case_the_engine_does_not_lock_up_on_fails_on_its_status(reference):
-    from boomdeploy.compare.mujoco_engine import MujocoEngine
+    from boomdeploy.compare.engines import MujocoEngine
 
     cert = C.certify(MujocoEngine(n=6, tau_max=1.0), reference=reference[:1], workers=1, convergence=0)
     (case,) = cert.cases

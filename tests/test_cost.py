@@ -11,7 +11,7 @@ import pytest
 from boomdeploy import Case
 from boomdeploy.case import M_T_MAX, REPRESENTABLE, TAU_MAX_MIN, ParameterError
 from boomdeploy.compare.engines import ExudynEngine, ReducedEngine, check_points, get_engine
-from boomdeploy.compare.mujoco_engine import MAX_HINGES, MujocoEngine
+from boomdeploy.compare.engines.mujoco import MAX_HINGES, MujocoEngine
 from boomdeploy.cost import COMMAND_BUDGET, POINT_BUDGET
 from boomdeploy.reduced import levels
 from boomdeploy.reduced.cost import estimate, fastest_frequency

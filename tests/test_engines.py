@@ -191,3 +191,20 @@ def test_no_private_names_across_modules_and_no_cycle_among_the_engine_modules()
 def test_an_engine_word_in_code_is_a_word_typed():
     word = EngineWord("ritz", Kind.BUILTIN, (("modes", 4),))
     assert get_engine(word).key == get_engine("ritz:modes=4").key and word.said == "ritz:modes=4"
+
+
+def test_the_old_homes_still_import():
+    """The names that moved into compare/engines/ stay importable from where they were (deprecated
+    aliases, issue 23)."""
+    from boomdeploy.compare import engines, plugins
+
+    pytest.importorskip("mujoco")
+    from boomdeploy.compare import mujoco_engine
+
+    assert mujoco_engine.MujocoEngine is engines.MujocoEngine and mujoco_engine.Chain.build and mujoco_engine.MAX_HINGES
+    assert plugins.Adapter is engines.Adapter and plugins.describe is engines.describe
+    assert plugins.is_import_word("pkg.mod:fn") and plugins.GROUP == words.GROUP
+    assert engines.MujocoEngine.from_options(n=4) == get_engine("mujoco:n=4")
+    for name in ("check_points", "point_costs", "ExudynEngine", "ReducedEngine", "Adapter", "MujocoEngine",
+                 "get_engine", "safe_run", "engine_key", "build_version", "option_value", "EngineWord"):
+        assert getattr(engines, name) is not None
