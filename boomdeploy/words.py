@@ -13,7 +13,9 @@ the one rule for an option's value (a whole number, a number, true/false, else t
 
 A built-in engine is one ``BuiltIn`` entry in ``ENGINES`` (its name, its options with their types
 and defaults, the factory that builds it, what it costs); each reduced level is one entry made
-from reduced/levels.py.  compare/engines/registry.py builds the engine from the entry.
+from reduced/levels.py.  compare/engines/registry.py builds the engine from the entry.  The
+registry lives here, in the core, and names its factories by text because importing anything
+under boomdeploy.compare loads numpy (the CLI's early refusal would pay for it).
 """
 from __future__ import annotations
 

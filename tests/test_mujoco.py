@@ -1,5 +1,6 @@
-"""The MuJoCo engine (compare/engines/mujoco.py, its chain mujoco_chain.py) at small N: its geometry, its agreement with the
-Exudyn model and its second-order convergence in N, the latch, and MuJoCo's silent resets."""
+"""The MuJoCo engine (compare/engines/mujoco.py over its chain, mujoco_chain.py) at small N: its
+geometry, its agreement with the Exudyn model and its second-order convergence in N, the latch,
+and MuJoCo's silent resets."""
 import math
 
 import numpy as np
@@ -10,7 +11,8 @@ pytest.importorskip("mujoco")
 from boomdeploy import Case, Failure, Status  # noqa: E402
 from boomdeploy.compare import get_engine  # noqa: E402
 from boomdeploy.compare.engines.mujoco import MujocoEngine  # noqa: E402
-from boomdeploy.compare.engines.mujoco_chain import Chain, States, captured_warnings, deploy_phase, latch, outputs  # noqa: E402
+from boomdeploy.compare.engines.mujoco_chain import (Chain, States, captured_warnings, deploy_phase,  # noqa: E402
+                                                    latch, outputs)
 from boomdeploy.compare.schema import violations  # noqa: E402
 from boomdeploy.result import RunFailure  # noqa: E402
 

@@ -44,18 +44,10 @@ SECONDS_PER_HINGE_STEP = 1e-6   # CPU s of one RK4 step per hinge (0.86-1.5 us a
 def default_hinges(k: float) -> int:
     """The default N for stiffness parameter k: 20 below k = 1, 40 up to k = 3, 60 above.
 
-    Measured on the reference table (docs/mujoco.md, bench/convergence_mujoco.py).  At large k
-    the root spring's moment, k pi/2 at release, bends the boom in a layer at the root that
-    N = 20 does not resolve: the chain's peak curvature sits at the root hinge and still grows
-    with N (5.9, 6.6 at k = 10 for N = 20, 40; 7.9, 9.9, 11.5, 12.6 at k = 30 for N = 10, 20, 40,
-    80), so N = 10-20 is before the asymptotic range and the order looks like 1; from N = 20-40
-    on it is 2 (k = 10, m_T = 2: tau_D off by -5.2e-3, -1.3e-3, -2.6e-4 at N = 20, 40, 60;
-    k = 30: changes 1.7e-2, 5.8e-3, 1.2e-3 over N = 10, 20, 40, 80, observed orders 1.5 then
-    2.3).  The step is not the cause (N = 20: dt = 1e-4 and 2.5e-5 agree to 1e-7).  The post-lock
-    peak root moment converges at order 1 (the plastic latch excites every mode; k = 1: +5.5e-2,
-    +2.7e-2 against the reference at N = 20, 40; the reference's own ladder is at p = 1.3), hence
-    N = 40 from k = 1 on.  Large N is cheap at large k: the chain's top frequency, which sets the
-    step, is ~ N^2 / sqrt(k)."""
+    At large k the root spring bends the boom in a layer at the root that fewer hinges do not
+    resolve (the order in N looks like 1 there, 2 beyond), and the post-lock peak root moment
+    converges at order 1, hence 40 from k = 1 on; large N is cheap at large k (the top frequency,
+    which sets the step, is ~ N^2 / sqrt(k)).  The measurements: docs/mujoco.md, "Convergence in N and dt"."""
     return 20 if k < 1.0 else 40 if k <= 3.0 else 60
 
 
