@@ -89,7 +89,7 @@ class EngineWord:
         return self.text or str(self)
 
 
-def parse_options(items: list[str], spec: str) -> tuple[tuple[str, Value], ...]:
+def parse_options(items: list[str], spec: str) -> dict[str, Value]:
     """The ``name=value`` fields after a word's name, each value read by ``option_value``; an
     empty field, a field without '=' and an option named twice are refused, naming the word."""
     options: dict[str, Value] = {}
@@ -102,7 +102,7 @@ def parse_options(items: list[str], spec: str) -> tuple[tuple[str, Value], ...]:
         if k.strip() in options:
             raise ParameterError(f"engine option {k.strip()!r} given more than once in {spec!r}")
         options[k.strip()] = option_value(v.strip())
-    return tuple(options.items())
+    return options
 
 
 def parse_word(spec: str) -> EngineWord:
@@ -112,10 +112,12 @@ def parse_word(spec: str) -> EngineWord:
     text = spec.strip()
     head, *rest = (part.strip() for part in text.split(":"))
     if head in builtin_names():
-        return EngineWord(head, Kind.BUILTIN, parse_options(rest, text), text)
-    if rest and "=" not in rest[0]:
-        return EngineWord(f"{head}:{rest[0]}", Kind.IMPORT, parse_options(rest[1:], text), text)
-    return EngineWord(head, Kind.PLUGIN, parse_options(rest, text), text)
+        name, kind, items = head, Kind.BUILTIN, rest
+    elif rest and "=" not in rest[0]:
+        name, kind, items = f"{head}:{rest[0]}", Kind.IMPORT, rest[1:]
+    else:
+        name, kind, items = head, Kind.PLUGIN, rest
+    return EngineWord(name, kind, tuple(parse_options(items, text).items()), text)
 
 
 def is_import_word(spec: str) -> bool:

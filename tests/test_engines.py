@@ -208,3 +208,20 @@ def test_the_old_homes_still_import():
     for name in ("check_points", "point_costs", "ExudynEngine", "ReducedEngine", "Adapter", "MujocoEngine",
                  "get_engine", "safe_run", "engine_key", "build_version", "option_value", "EngineWord"):
         assert getattr(engines, name) is not None
+
+
+def test_every_engine_word_the_docs_and_the_cli_help_show_takes_those_options():
+    """Each option in a built-in word shown in README.md, docs/*.md and the CLI's help
+    (``exudyn[:n_el=N:dtau=D]``, ``mujoco:n=20``, ...) is an option of that engine's entry."""
+    from conftest import ROOT
+
+    names = "|".join(re.escape(n) for n in sorted(words.builtin_names(), key=len, reverse=True))
+    shown = re.compile(rf"(?<![\w.-])({names})((?:\[?:[A-Za-z_]+=[^]:`\"', )]*)+)")
+    texts = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md")), *sorted((ROOT / "boomdeploy").rglob("cli*.py"))]
+    found = {}
+    for path in texts:
+        for name, tail in shown.findall(path.read_text()):
+            found.setdefault(name, set()).update(re.findall(r":([A-Za-z_]+)=", tail))
+    assert {"ritz", "exudyn", "mujoco"} <= set(found)
+    for name, options in found.items():
+        assert options <= {o.name for o in words.builtin(name).options}, (name, options)
