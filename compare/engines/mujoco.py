@@ -4,12 +4,13 @@ compare/engines/mujoco_chain.py, its options, check, cost and the run that makes
 Imported only when the word ``mujoco`` is used (``pip install 'boomdeploy[mujoco]'``).  This is
 also the adapter to copy for an engine of your own (docs/engines.md).
 
-N, the elastic hinges: by k (``default_hinges``, with the measurements that chose it).  The RK4
-step dt: 1e-4, or less where the chain's highest frequency needs it, dt omega_max <= STABILITY =
-0.25 (omega_max is the chain's top frequency linearised at rest; the moving chain was found
-unstable at dt omega_max = 0.5 (N = 40) although RK4's linear limit is 2.83).  A step the energy
-check finds unstable (``UnstableStep``) halves the default step and runs again, at most
-MAX_HALVINGS times; a step the caller chose is kept, and the run is then FAILED.
+N, the elastic hinges: by k (``default_hinges``; the measurements that chose it are in
+docs/mujoco.md).  The RK4 step dt: 1e-4, or less where the chain's highest frequency needs it,
+dt omega_max <= STABILITY = 0.25 (omega_max is the chain's top frequency linearised at rest; the
+moving chain was found unstable at dt omega_max = 0.5 (N = 40) although RK4's linear limit is
+2.83).  A step the energy check finds unstable (``UnstableStep``) halves the default step and
+runs again, at most MAX_HALVINGS times; a step the caller chose is kept, and the run is then
+FAILED.
 """
 from __future__ import annotations
 
