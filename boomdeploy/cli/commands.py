@@ -31,7 +31,7 @@ def do_run(args) -> int:
     except ParameterError as exc:
         raise ParameterError(f"argument --model: {exc}") from None
     from ..compare.engines import ExudynEngine, check_points, get_engine, safe_run
-    from ..compare.plugins import as_engine, describe
+    from ..compare.engines import as_engine, describe
 
     if args.modes is not None and args.model != "ritz":
         raise ParameterError(f"--modes applies to --model ritz only, not to {args.model!r}")
@@ -141,7 +141,7 @@ def do_compare(args) -> int:
         check_out(args.out)
     from ..compare import compare_case, write_table
     from ..compare.files import markdown_table, table_record
-    from ..compare.plugins import describe
+    from ..compare.engines import describe
 
     engines = read_engines(args.models, args.post_lock, args.allow_expensive)
     if len(engines) < 2:
@@ -191,7 +191,7 @@ def do_sweep(args) -> int:
     check_out(args.out)                # the arguments first, then the file system (it loads compare/)
     from ..compare import sweep, write_table
     from ..compare.files import check_folder
-    from ..compare.plugins import describe
+    from ..compare.engines import describe
 
     if args.param == "n_el":
         import dataclasses
