@@ -35,6 +35,9 @@ from exudyn.itemInterface import (CartesianSpringDamper, CoordinateConstraint, M
 from ..case import ParameterError
 from .. import scenario as S
 
+from . import geometry as G
+from .geometry import frame, turned
+
 DEFAULT_AXIAL_FACTOR = 1e5
 """EA L^2 / EI of a boom whose EA is not given (an axial strain ~1e-5 of the bending scale)."""
 
@@ -53,29 +56,6 @@ def pin_stiffness(b: S.Boom, explicit: bool) -> float | None:
     stretches as little as an element does (axial strain ~1e-6 in the memo's runs, build.AXIAL_STRAIN)
     and adds no frequency above the cable's own axial ones, which already bound the stable step."""
     return axial_stiffness(b) * b.n_el / b.length if explicit else None
-
-
-def _clean(x: float) -> float:
-    """cos(pi/2) is 6e-17, not 0: round-off of that size is removed so that axis-aligned frames
-    are exact (the memo's booms along +y, locking along +-x)."""
-    return 0.0 if abs(x) < 1e-15 else x
-
-
-def rot90(d):
-    """d turned by +90 degrees."""
-    return (-d[1], d[0])
-
-
-def turned(d, angle: float, sense: int = 1):
-    """Unit vector d turned by ``angle`` in ``sense`` (+1 counter-clockwise)."""
-    c, s = _clean(math.cos(angle)), _clean(sense * math.sin(angle))
-    n = rot90(d)
-    return (c * d[0] + s * n[0], c * d[1] + s * n[1])
-
-
-def frame(d) -> np.ndarray:
-    """3x3 rotation whose x axis is the unit vector d (plane rotation about z)."""
-    return np.array([[d[0], -d[1], 0.0], [d[1], d[0], 0.0], [0.0, 0.0, 1.0]])
 
 
 class LawCall:
@@ -107,28 +87,25 @@ class LawCall:
 
 def boom_state(b: "BoomItems", q, v) -> S.BoomState:
     """The BoomState of boom b at coordinates q and rates v (displacements from the reference):
-    w and w_dot from the root and tip nodes (as ``tip_deflection``: e1 is the root slope's
-    direction), M_root = -sense EI kappa(0) with kappa = r' x r'' / |r'|^2 of the first element's
-    cubic Hermite centre line at the root, r'' = (6 (r1 - r0) / h - 4 r0' - 2 r1') / h."""
+    w and w_dot from the root and tip nodes (geometry.tip_deflection, e1 the root slope's
+    direction), M_root = -sense EI kappa(0) (geometry.root_curvature)."""
     i0, i1, it = b.ltg[0], b.ltg[1], b.ltg[-1]
     R0, R1, RT = b.refs[0], b.refs[1], b.refs[-1]
     x0, y0, sx, sy = (R0[k] + q[i0[k]] for k in range(4))
-    sx1, sy1 = R1[2] + q[i1[2]], R1[3] + q[i1[3]]
-    dx, dy = RT[0] + q[it[0]] - x0, RT[1] + q[it[1]] - y0
-    vdx, vdy = v[it[0]] - v[i0[0]], v[it[1]] - v[i0[1]]
+    tip = (RT[0] + q[it[0]], RT[1] + q[it[1]])
+    vd = (v[it[0]] - v[i0[0]], v[it[1]] - v[i0[1]])
     vsx, vsy = v[i0[2]], v[i0[3]]
     n2 = sx * sx + sy * sy
     n = math.sqrt(n2)
-    e1x, e1y = sx / n, sy / n
+    e1 = (sx / n, sy / n)
     phi_dot = (sx * vsy - sy * vsx) / n2          # rate of the root slope's angle
-    # w = -sense e2 . d with e2 = rot90(e1); e2' = -phi' e1
-    w = -b.sense * (-e1y * dx + e1x * dy)
-    w_dot = -b.sense * (-e1y * vdx + e1x * vdy - phi_dot * (e1x * dx + e1y * dy))
-    h = b.boom.length / b.boom.n_el
-    x1, y1 = R1[0] + q[i1[0]], R1[1] + q[i1[1]]
-    rxx = (6 * (x1 - x0) / h - 4 * sx - 2 * sx1) / h
-    ryy = (6 * (y1 - y0) / h - 4 * sy - 2 * sy1) / h
-    M_root = -b.sense * b.boom.EI * (sx * ryy - sy * rxx) / n2
+    w = G.tip_deflection((x0, y0), tip, e1, b.sense)
+    dx, dy = tip[0] - x0, tip[1] - y0
+    # w_dot: d/dt of w = -sense e2 . (r_tip - r_root), with e2' = -phi' e1
+    w_dot = -b.sense * (-e1[1] * vd[0] + e1[0] * vd[1] - phi_dot * (e1[0] * dx + e1[1] * dy))
+    node0 = [x0, y0, sx, sy]
+    node1 = [R1[k] + q[i1[k]] for k in range(4)]
+    M_root = -b.sense * b.boom.EI * float(G.root_curvature(node0, node1, b.boom.length / b.boom.n_el)[0])
     return S.BoomState(w=w, w_dot=w_dot, M_root=M_root)
 
 
@@ -156,24 +133,20 @@ class BoomItems:
 
 
 def root_angle(b: BoomItems, root, root_t, hub, hub_t):
-    """theta and theta_dot of boom b relative to the hub, from the root node's coordinates and
-    rates (displacements from the reference) and the hub's (x, y, angle) and rates: theta is the
-    angle from the boom's start direction (carried by the hub) to the root slope, in its sense."""
-    sx, sy = b.refs[0][2] + root[2], b.refs[0][3] + root[3]
-    d = turned(b.direction, hub[2])
-    theta = b.sense * math.atan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy)
-    theta_dot = b.sense * ((sx * root_t[3] - sy * root_t[2]) / (sx * sx + sy * sy) - hub_t[2])
-    return theta, theta_dot
+    """theta and theta_dot of boom b relative to the hub (geometry.root_angle, root_rate), from
+    the root node's coordinates and rates (displacements from the reference) and the hub's
+    (x, y, angle) and rates."""
+    slope = (b.refs[0][2] + root[2], b.refs[0][3] + root[3])
+    return (G.root_angle(slope, turned(b.direction, hub[2]), b.sense),
+            G.root_rate(slope, (root_t[2], root_t[3]), hub_t[2], b.sense))
 
 
 def tip_deflection(b: BoomItems, root, tip, theta, hub) -> float:
-    """The memo's w of boom b (not over L): (r_tip - r_root) . e2, e2 the normal of the root
-    tangent e1 (memo eqs A4-A5), positive when the tip lags behind the root's rotation."""
+    """The memo's w of boom b (not over L, geometry.tip_deflection) from the root and tip nodes'
+    displacements, at root angle theta and hub pose ``hub``."""
     L = b.boom.length
-    dx = L * b.dref[0] + tip[0] - root[0]
-    dy = L * b.dref[1] + tip[1] - root[1]
-    e2 = rot90(turned(turned(b.direction, hub[2]), theta, b.sense))
-    return -b.sense * (e2[0] * dx + e2[1] * dy)
+    e1 = G.root_tangent(turned(b.direction, hub[2]), theta, b.sense)
+    return G.tip_deflection((root[0], root[1]), (L * b.dref[0] + tip[0], L * b.dref[1] + tip[1]), e1, b.sense)
 
 
 @dataclass

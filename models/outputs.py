@@ -34,6 +34,7 @@ from ..case import ParameterError
 from ..result import KINDS, Caveat, Concern, Failure, RunFailure, ScenarioResult, Shape, Status
 
 from . import assembly as A
+from . import geometry as G
 from . import run as R
 
 def _boom_nodes(b: A.BoomItems, Q) -> np.ndarray:
@@ -49,27 +50,10 @@ def _gauss(n):
 _GAUSS_AXIAL, _GAUSS_BENDING = _gauss(5), _gauss(3)
 
 
-def _hermite(xi, h):
-    """d/dx and d2/dx2 of the cubic Hermite shape functions (r0, h r0', r1, h r1') at xi in [0, 1]."""
-    d1 = np.array([6 * xi**2 - 6 * xi, 1 - 4 * xi + 3 * xi**2, -6 * xi**2 + 6 * xi, -2 * xi + 3 * xi**2]) / h
-    d2 = np.array([12 * xi - 6, -4 + 6 * xi, -12 * xi + 6, -2 + 6 * xi]) / h**2
-    return d1, d2
-
-
-def _curvature(X, e, xi, h):
-    """kappa = r' x r'' / |r'|^2 (Exudyn's CurvatureLocal of the cable, checked to 1e-14 in
-    tests/test_scenario.py) and |r'| of element e at points xi (samples x points)."""
-    P = np.stack([X[:, e, :2], h * X[:, e, 2:], X[:, e + 1, :2], h * X[:, e + 1, 2:]], axis=1)   # N x 4 x 2
-    d1, d2 = _hermite(np.atleast_1d(xi), h)
-    r1, r2 = np.tensordot(P, d1, axes=(1, 0)), np.tensordot(P, d2, axes=(1, 0))   # N x (x, y) x points
-    n1 = np.hypot(r1[:, 0], r1[:, 1])
-    return (r1[:, 0] * r2[:, 1] - r1[:, 1] * r2[:, 0]) / n1**2, n1
-
-
 def strain_energy(b: A.BoomItems, X) -> np.ndarray:
     """Elastic energy of boom b per sample: over its elements the integral of EI kappa^2/2 +
     EA eps^2/2, the centre line the cubic Hermite interpolation of the nodes' positions and slopes
-    (the ANCF cable's own), kappa as Exudyn's (``_curvature``), eps = |r'| - 1, each with the
+    (the ANCF cable's own), kappa as Exudyn's (``geometry.curvature``), eps = |r'| - 1, each with the
     cable's own Gauss rule (ObjectANCFCable2D, useReducedOrderIntegration = 0: order 9, 5 points,
     for the axial and order 5, 3 points, for the bending virtual work), so that it is the discrete
     potential whose gradient Exudyn's elastic forces are."""
@@ -79,7 +63,7 @@ def strain_energy(b: A.BoomItems, X) -> np.ndarray:
     xi = np.concatenate([_GAUSS_AXIAL[0], _GAUSS_BENDING[0]])   # both rules in one evaluation
     a = len(_GAUSS_AXIAL[0])
     for e in range(b.boom.n_el):
-        kappa, n1 = _curvature(X, e, xi, h)
+        kappa, n1 = G.curvature(X[:, e], X[:, e + 1], xi, h)
         U += h * ((0.5 * EA * (n1[:, :a] - 1) ** 2) @ _GAUSS_AXIAL[1] + (0.5 * EI * kappa[:, a:] ** 2) @ _GAUSS_BENDING[1])
     return U
 
@@ -140,23 +124,16 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
         P_x += B[..., 0].sum(axis=1)
         P_y += B[..., 1].sum(axis=1)
         H += (-X[..., 1] * B[..., 0] + X[..., 0] * B[..., 1] - X[..., 3] * B[..., 2] + X[..., 2] * B[..., 3]).sum(axis=1)
-        # root angle relative to the hub (assembly.root_angle, per sample)
-        sx, sy = X[:, 0, 2], X[:, 0, 3]
-        vx, vy = V[:, idx[0, 2]], V[:, idx[0, 3]]
-        dx_, dy_ = b.direction
-        d = (c * dx_ - s_ * dy_, s_ * dx_ + c * dy_)
+        slope = (X[:, 0, 2], X[:, 0, 3])
+        d = G.turned(b.direction, hub[:, 2])     # the start direction carried by the hub
         # followed continuously, as the run does (run.RootAngles): atan2 wraps at pi, the boom does not
-        theta = np.unwrap(b.sense * np.arctan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy))
+        theta = np.unwrap(G.root_angle(slope, d, b.sense))
         series[f"theta[{k}]"] = theta
-        series[f"theta_dot[{k}]"] = b.sense * ((sx * vy - sy * vx) / (sx**2 + sy**2) - hub_t[:, 2])
-        # tip deflection in the root frame (assembly.tip_deflection)
-        rx, ry = X[:, -1, 0] - X[:, 0, 0], X[:, -1, 1] - X[:, 0, 1]
-        ca, sa = np.cos(theta), b.sense * np.sin(theta)
-        e1 = (ca * d[0] - sa * d[1], ca * d[1] + sa * d[0])
-        series[f"w[{k}]"] = -b.sense * (-e1[1] * rx + e1[0] * ry)
+        series[f"theta_dot[{k}]"] = G.root_rate(slope, (V[:, idx[0, 2]], V[:, idx[0, 3]]), hub_t[:, 2], b.sense)
+        series[f"w[{k}]"] = G.tip_deflection(X[:, 0, :2].T, X[:, -1, :2].T, G.root_tangent(d, theta, b.sense), b.sense)
         tx, ty = X[:, -1, 0] - hub[:, 0], X[:, -1, 1] - hub[:, 1]
         series[f"tip_x_hub[{k}]"], series[f"tip_y_hub[{k}]"] = c * tx + s_ * ty, -s_ * tx + c * ty
-        series[f"M_root[{k}]"] = -b.sense * b.boom.EI * _curvature(X, 0, 0.0, b.boom.length / b.boom.n_el)[0][:, 0]
+        series[f"M_root[{k}]"] = -b.sense * b.boom.EI * G.root_curvature(X[:, 0], X[:, 1], b.boom.length / b.boom.n_el)
         series[f"M_latch[{k}]"] = np.full(N, math.nan)
         strain += strain_energy(b, X) + pin_energy(model, b, X, hub)
         locked = stage >= locked_at.get(k, np.inf)

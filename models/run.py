@@ -35,6 +35,7 @@ from ..result import (Deployment, Failure, Histories, LockUp, PostLock, RunFailu
 
 from . import assembly as A
 from . import build as B
+from . import geometry as G
 
 _BLOW_UP = 1e3          # |coordinate| / L beyond which the motion has blown up
 _LOCK_RESOLUTION = 1e-6 # theta' at a crossing below which Newton's tolerance decides its time
@@ -389,9 +390,8 @@ def _crossing_test(model: A.Model, booms, angles: RootAngles):
     def crossed(q):
         now = []
         for ix, iy, rx, ry, b in rows:
-            sx, sy = rx + q[ix], ry + q[iy]
-            d = b.direction if hub is None else A.turned(b.direction, q[hub])
-            theta = angles.at(b, b.sense * math.atan2(d[0] * sy - d[1] * sx, d[0] * sx + d[1] * sy))
+            d = b.direction if hub is None else G.turned(b.direction, q[hub])
+            theta = angles.at(b, G.root_angle((rx + q[ix], ry + q[iy]), d, b.sense))
             if theta >= b.boom.lock_angle:
                 return True
             now.append(theta)
@@ -530,7 +530,7 @@ def _set_pendulum_start_acceleration(model: A.Model) -> None:
     for b in booms:
         u = np.zeros(sd.ODE2Size())
         h = b.boom.length / b.boom.n_el
-        n = A.rot90(b.dref)
+        n = G.rot90(b.dref)
         t = (b.sense * n[0], b.sense * n[1])   # d/dtheta of the direction
         for i, node in enumerate(b.nodes):
             u[model.node_indices(node)] = [i * h * t[0], i * h * t[1], t[0], t[1]]
