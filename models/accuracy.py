@@ -29,7 +29,9 @@ from ..cost import POINT_OVERHEAD, Cost
 from ..result import QUANTITIES, SAFETY, Caveat, Concern, Deployment, Errors, check_window
 
 from . import build as B
-from . import run as R
+from .budget import SECONDS_PER_ELEMENT_STEP, WALL_LIMIT, check_budget, estimated_cost
+from .memo import check_run, simulate
+from .solver import residual_floor
 
 TAU_LIMIT_FLOOR = 10.0
 """tau: the full model's no-lock-up limit is at least this (Case.tau_limit); it locks by
@@ -115,13 +117,13 @@ def errors(fine: Deployment, coarse: Deployment, d: Discretisation) -> Errors:
 
 def resolved(case: Case, s: B.Spec) -> bool:
     """Whether the driving torque stands RESOLUTION times above the elastic forces' round-off."""
-    return case.k * math.pi / 2 >= RESOLUTION * R.residual_floor(B.scenario_of(s))
+    return case.k * math.pi / 2 >= RESOLUTION * residual_floor(B.scenario_of(s))
 
 
 def deploy(case: Case, *, n_el: int | None = None, dtau: float | None = None, tol: Accuracy = Accuracy(),
            estimate: bool = True, tau_max: float | None = None, post_lock_periods: float | None = None,
            full: bool = False, axial_factor: float | None = None, spectral_radius: float = 0.8,
-           wall_limit: float = R.WALL_LIMIT, allow_expensive: bool = False, **builder_options) -> Deployment:
+           wall_limit: float = WALL_LIMIT, allow_expensive: bool = False, **builder_options) -> Deployment:
     """Exudyn deployment of ``case`` on the memo's tau, with error bars (module docstring).
 
     n_el, dtau: the reported discretisation (cable elements per boom, fixed step in tau); both
@@ -146,7 +148,7 @@ def deploy(case: Case, *, n_el: int | None = None, dtau: float | None = None, to
 
     def run(d: Discretisation) -> Deployment:
         model = B.build_model(replace(base, n_el=d.n_el))
-        return R.simulate(model, case, dtau=d.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
+        return simulate(model, case, dtau=d.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
                           spectral_radius=spectral_radius, wall_limit=wall_limit)
 
     fine = run(first)
@@ -182,7 +184,7 @@ def deploy(case: Case, *, n_el: int | None = None, dtau: float | None = None, to
 def plan(case: Case, *, n_el: int | None = None, dtau: float | None = None, tol: Accuracy = Accuracy(),
          estimate: bool = True, tau_max: float | None = None, post_lock_periods: float | None = None,
          full: bool = False, axial_factor: float | None = None, spectral_radius: float = 0.8,
-         wall_limit: float = R.WALL_LIMIT, allow_expensive: bool = False,
+         wall_limit: float = WALL_LIMIT, allow_expensive: bool = False,
          **builder_options) -> "Plan":
     """What ``deploy`` (same options) checks and chooses before any run: the answer's first
     discretisation, tau_max and the base Spec; ParameterError where deploy would refuse.  Cheap:
@@ -202,7 +204,7 @@ def plan(case: Case, *, n_el: int | None = None, dtau: float | None = None, tol:
         first = Discretisation(first.n_el if n_el is None else n_el, first.dtau if dtau is None else dtau)
     adaptive = n_el is None and dtau is None
     tau_max = case.tau_limit(TAU_LIMIT_FLOOR) if tau_max is None else tau_max
-    R.check_run(dtau=first.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
+    check_run(dtau=first.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
                 spectral_radius=spectral_radius, wall_limit=wall_limit)
     if first.dtau > DTAU_MAX_FRACTION * rigid_tau_D(case.zeta):
         raise ParameterError(f"dtau = {first.dtau:g} takes fewer than {1 / DTAU_MAX_FRACTION:g} steps to the rigid "
@@ -229,7 +231,7 @@ def plan(case: Case, *, n_el: int | None = None, dtau: float | None = None, tol:
     # the refinement's runs, up to the finest mesh, as deploy makes them (it stops at tol.wall)
     ladder, d = 0.0, first.finer()
     while adaptive and estimate and d.n_el <= tol.max_n_el:
-        ladder += R.estimated_cost(case, n_el=d.n_el, dtau=d.dtau, tau_max=tau_max,
+        ladder += estimated_cost(case, n_el=d.n_el, dtau=d.dtau, tau_max=tau_max,
                                    post_lock_periods=post_lock_periods, full=full)[0]
         d = d.finer()
     return Plan(first, tau_max, base, element_steps, ladder, tol.wall)
@@ -251,8 +253,8 @@ class Plan:
     def cost(self) -> Cost:
         """The CPU cost of the planned runs at most (boomdeploy.cost): the answer's run and its
         companion, and the refinement to the finest mesh, which deploy stops at ``wall`` seconds."""
-        seconds = R.SECONDS_PER_ELEMENT_STEP * self.element_steps
-        refinement = min(R.SECONDS_PER_ELEMENT_STEP * self.refinement_element_steps, self.wall)
+        seconds = SECONDS_PER_ELEMENT_STEP * self.element_steps
+        refinement = min(SECONDS_PER_ELEMENT_STEP * self.refinement_element_steps, self.wall)
         return Cost(POINT_OVERHEAD + seconds + refinement,
                     f"exudyn from {self.first}: ~{self.element_steps:.3g} element-steps"
                     + (f", and up to {refinement:.3g} s refining" if refinement else ""))
@@ -265,11 +267,11 @@ def check_cost(case: Case, first: Discretisation, *, tau_max: float, post_lock_p
     the answer's run and its companion (a refinement beyond them is bounded by tol.wall).
     Returns their element-steps."""
     runs = (first, first.coarser()) if estimate else (first,)
-    costs = [R.estimated_cost(case, n_el=d.n_el, dtau=d.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
+    costs = [estimated_cost(case, n_el=d.n_el, dtau=d.dtau, tau_max=tau_max, post_lock_periods=post_lock_periods,
                               full=full) for d in runs]
     steps, cost = max(c[1] for c in costs), sum(c[0] for c in costs)
     coordinates = 4 * (first.n_el + 1) * (2 if full else 1) + 3   # the booms' nodes and the hub, at most
-    R.check_budget(steps, cost, coordinates, allow_expensive, step=f"dtau = {first.dtau:g}",
+    check_budget(steps, cost, coordinates, allow_expensive, step=f"dtau = {first.dtau:g}",
                    run=f"{first} up to tau_max = {tau_max:g}{', with the companion run' if estimate else ''}")
     return cost
 

@@ -29,21 +29,20 @@ import numpy as np
 from exudyn.itemInterface import (CartesianSpringDamper, CoordinateConstraint, MarkerBodyPosition, MarkerBodyRigid, MarkerNodeCoordinate,
                                   MarkerNodePosition, MarkerNodeRigid, NodeGenericData, NodePoint2DSlope1, NodePointGround,
                                   NodeRigidBody2D, ObjectANCFCable2D, ObjectConnectorTorsionalSpringDamper,
-                                  ObjectGenericODE2, ObjectGround, ObjectJointGeneric, ObjectJointRevolute2D,
+                                  ObjectGenericODE2, ObjectGround, ObjectJointRevolute2D,
                                   ObjectRigidBody2D, SensorBody, SensorNode, SensorObject)
 
 from ..case import ParameterError
 from .. import scenario as S
 
 from . import geometry as G
+from . import hubs as HK
+from . import latches as LK
+from .hubs import HubMotion, start_pose  # noqa: F401  (their home is models.hubs)
 from .geometry import frame, turned
 
 DEFAULT_AXIAL_FACTOR = 1e5
 """EA L^2 / EI of a boom whose EA is not given (an axial strain ~1e-5 of the bending scale)."""
-
-_DIFF_STEP = 1e-6
-"""Relative step of the central differences that give a prescribed hub's start velocity."""
-
 
 def axial_stiffness(b: S.Boom) -> float:
     """EA of boom b: its own, or DEFAULT_AXIAL_FACTOR EI / L^2."""
@@ -222,7 +221,7 @@ class Model:
         if b.lock is not None:
             self.mbs.SetObjectParameter(b.lock, "activeConnector", locked)
         for drive in b.drives:
-            self.mbs.SetObjectParameter(drive, "activeConnector", not locked or b.lock is None)
+            self.mbs.SetObjectParameter(drive, "activeConnector", not locked or LK.of(b.boom.latch).keeps_drive)
 
     def set_deployed(self, locked: bool) -> None:
         for b in self.booms:
@@ -245,40 +244,16 @@ def assemble(sc: S.Scenario, spec=None) -> Model:
     ground_node = mbs.AddNode(NodePointGround())
     ground_coord = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
     hub = sc.hub
-    L_max = max(b.length for b in sc.booms)
-    hub_motion = ()
-
-    def fix(marker, **kw):
-        mbs.AddObject(CoordinateConstraint(markerNumbers=[ground_coord, marker], **kw))
-
-    if isinstance(hub, S.FixedHub):
-        hub_node, hub_body = None, ground
-        hub_coords = [ground_coord, ground_coord]
+    kind = HK.of(hub)
+    body = kind.body(hub, sc)
+    if body is None:            # the ground
+        hub_node, hub_body, hub_coords, hub_motion = None, ground, [ground_coord, ground_coord], ()
     else:
-        if isinstance(hub, S.FreeHub):
-            mass, inertia = hub.mass, hub.inertia
-        elif isinstance(hub, S.GuidedHub):   # it does not turn: the inertia only conditions the matrix
-            mass, inertia = hub.mass, 0.5 * hub.mass * (0.1 * L_max) ** 2
-        else:                                 # prescribed: mass and inertia only condition the matrix
-            mass = sum(b.mass for b in sc.booms)
-            inertia = mass * L_max**2
         hub_node = mbs.AddNode(NodeRigidBody2D(referenceCoordinates=[0.0, 0.0, 0.0]))
-        hub_body = mbs.AddObject(ObjectRigidBody2D(nodeNumber=hub_node, mass=mass, inertia=inertia))
+        hub_body = mbs.AddObject(ObjectRigidBody2D(nodeNumber=hub_node, mass=body[0], inertia=body[1]))
         hub_coords = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=hub_node, coordinate=c)) for c in (0, 1, 2)]
-        if isinstance(hub, S.GuidedHub):
-            d = hub.direction
-            if d[0] == 0.0 or d[1] == 0.0:   # along an axis: the other coordinate is fixed
-                fix(hub_coords[0 if d[0] == 0.0 else 1])
-            elif abs(d[1]) >= abs(d[0]):     # x = (d_x / d_y) y
-                mbs.AddObject(CoordinateConstraint(markerNumbers=[hub_coords[0], hub_coords[1]], factor1=d[0] / d[1]))
-            else:
-                mbs.AddObject(CoordinateConstraint(markerNumbers=[hub_coords[1], hub_coords[0]], factor1=d[1] / d[0]))
-            fix(hub_coords[2])
-        elif isinstance(hub, S.PrescribedHub):
-            hub_motion = tuple(HubMotion(f) for f in (hub.x, hub.y, hub.angle))
-            for c, f in zip(hub_coords, hub_motion):
-                fix(c, offsetUserFunction=f)
-    start = start_pose(hub)
+        hub_motion = kind.constrain(hub, HK.Coordinates(mbs, ground_coord, hub_coords))
+    start = kind.start(hub)
     booms = [_add_boom(mbs, i, b, start, hub, hub_body, hub_coords, ground, sc.solver.explicit)
              for i, b in enumerate(sc.booms)]
     hub_sensors = {} if hub_node is None else {
@@ -296,31 +271,6 @@ def _sensor(mbs, item, **kw):
     return mbs.AddSensor(item(storeInternal=True, writeToFile=False, **kw))
 
 
-class HubMotion:
-    """One coordinate of a prescribed hub, f(t), as Exudyn's offset user function.  As for a
-    LawCall, an error of its expression (a ParameterError naming it) is kept in ``error`` and
-    raised by the runner once Exudyn returns, instead of Exudyn's wrapped traceback."""
-
-    def __init__(self, f):
-        self.f, self.error = f, None
-
-    def __call__(self, mbs, t, itemNumber, lOffset):
-        try:
-            return self.f(t)
-        except ParameterError as err:
-            self.error = self.error or err
-            raise
-
-
-def start_pose(hub):
-    """(x, y, angle) of the hub at t = 0 and their rates."""
-    if not isinstance(hub, S.PrescribedHub):
-        return np.zeros(3), np.zeros(3)
-    fs = (hub.x, hub.y, hub.angle)
-    h = _DIFF_STEP
-    return (np.array([f(0.0) for f in fs]), np.array([(f(h) - f(-h)) / (2 * h) for f in fs]))
-
-
 def _angle_node(mbs, b: S.Boom) -> int:
     """A NodeGenericData that lets a torsional connector of boom b measure alpha continuously,
     from its start value -sense lock_angle (theta = 0): alone, Exudyn wraps alpha to (-pi, pi]
@@ -334,7 +284,7 @@ def latch_moment(b: BoomItems, torque):
     the latch sensor's TorqueLocal: for the rigid latch's joint that is its reaction on the root,
     for a spring latch's connector the torque k alpha + c alpha' that enters the root's equations
     with a minus sign (ODE2 left-hand side).  Arrays too."""
-    return (-1.0 if isinstance(b.boom.latch, S.SpringLatch) else 1.0) * b.sense * np.asarray(torque)
+    return LK.of(b.boom.latch).moment_sign * b.sense * np.asarray(torque)
 
 
 def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, ground, explicit) -> BoomItems:
@@ -353,7 +303,7 @@ def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, ground, e
         M = np.diag([b.tip_mass, b.tip_mass, b.tip_inertia, b.tip_inertia])
         mbs.AddObject(ObjectGenericODE2(nodeNumbers=[nodes[-1]], massMatrix=M,
                                         stiffnessMatrix=np.zeros((4, 4)), dampingMatrix=np.zeros((4, 4))))
-    turns = not isinstance(hub, (S.FixedHub, S.GuidedHub))
+    turns = HK.of(hub).turns
     k_pin = pin_stiffness(b, explicit)
     if k_pin is not None:       # verlet solves no constraints: a stiff isotropic spring
         mbs.AddObject(CartesianSpringDamper(markerNumbers=[
@@ -384,14 +334,7 @@ def _add_boom(mbs, index, b: S.Boom, start, hub, hub_body, hub_coords, ground, e
             drives.append(mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
                 markerNumbers=[lock_frame, root], nodeNumber=_angle_node(mbs, b), stiffness=0.0, damping=0.0,
                 springTorqueUserFunction=laws[-1])))
-    lock = None
-    if isinstance(b.latch, S.RigidLatch):
-        lock = mbs.AddObject(ObjectJointGeneric(markerNumbers=[lock_frame, root],
-                                                constrainedAxes=[0, 0, 0, 0, 0, 1], activeConnector=False))
-    elif isinstance(b.latch, S.SpringLatch):   # (its angle node follows alpha while it is inactive too)
-        lock = mbs.AddObject(ObjectConnectorTorsionalSpringDamper(
-            markerNumbers=[lock_frame, root], nodeNumber=_angle_node(mbs, b), stiffness=b.latch.stiffness,
-            damping=b.latch.damping, activeConnector=False))
+    lock = LK.of(b.latch).add(b.latch, mbs, [lock_frame, root], lambda: _angle_node(mbs, b))
     Out = exu.OutputVariableType
     sensors = {"root": _sensor(mbs, SensorNode, nodeNumber=nodes[0], outputVariableType=Out.Coordinates),
                "root_t": _sensor(mbs, SensorNode, nodeNumber=nodes[0], outputVariableType=Out.Coordinates_t),

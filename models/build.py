@@ -43,23 +43,14 @@ def units(case: Case) -> Units:
                  m_hub=case.m_R * m_boom, c=2.0 * case.zeta * case.k)
 
 
-@dataclass(frozen=True)
-class Latch:
-    """What happens at theta = pi/2.
+MEMO_LATCHES = (S.RigidLatch, S.SpringLatch)
+"""The latches of the memo's case: rigid (the memo's), or a compliant spring-damper."""
 
-    stiffness None: a rigid lock (a constraint on the root tangent) with a perfectly plastic
-    impact: the velocities jump to the M-orthogonal projection onto the locked constraints, so the
-    momentum of every motion the lock allows is kept and only the root's relative rotation rate
-    is stopped.  A finite stiffness instead: a compliant latch, a torsional spring-damper
-    (stiffness, damping in units EI/L and EI/L * tau) engaged at lock-up with no jump.
-    """
 
-    stiffness: float | None = None
-    damping: float = 0.0
-
-    @property
-    def rigid(self) -> bool:
-        return self.stiffness is None
+def Latch(stiffness: float | None = None, damping: float = 0.0):
+    """Deprecated alias, issue 23: the scenario's latches are the one latch type; this gives
+    ``scenario.RigidLatch()`` for stiffness None, else ``scenario.SpringLatch(stiffness, damping)``."""
+    return S.RigidLatch() if stiffness is None else S.SpringLatch(stiffness, damping)
 
 
 @dataclass(frozen=True)
@@ -79,7 +70,7 @@ class Spec:
     full: bool = False                 # two booms on one free hub (else the symmetric half)
     hub_radius: float = 0.1            # only sets the full model's hub inertia m r^2 / 2
     spring_law: Callable[[float, float], float] | None = None
-    latch: Latch = field(default_factory=Latch)
+    latch: S.RigidLatch | S.SpringLatch = field(default_factory=S.RigidLatch)
 
 
 AXIAL_STRAIN = 3e-6
@@ -124,12 +115,9 @@ def check(s: Spec) -> None:
         raise ParameterError(f"hub_radius must be > 0, got {s.hub_radius!r}")
     if s.spring_law is not None and not callable(s.spring_law):
         raise ParameterError("spring_law must be None or a function T(theta, theta_dot)")
-    if not isinstance(s.latch, Latch):
-        raise ParameterError(f"latch must be a Latch, got {s.latch!r}")
-    if s.latch.stiffness is not None and not s.latch.stiffness > 0:
-        raise ParameterError(f"latch stiffness must be > 0 or None, got {s.latch.stiffness!r}")
-    if not s.latch.damping >= 0:
-        raise ParameterError(f"latch damping must be >= 0, got {s.latch.damping!r}")
+    if type(s.latch) not in MEMO_LATCHES:
+        raise ParameterError(f"latch must be a scenario.RigidLatch or SpringLatch, got {s.latch!r}")
+    s.latch.check("latch")
 
 
 def memo_scenario(case: Case, *, tau_max: float = 10.0, **options) -> S.Scenario:
@@ -175,10 +163,9 @@ def scenario_of(s: Spec, tau_max: float = 10.0) -> S.Scenario:
             return law(theta, theta_dot)
         spring_law.__name__ = getattr(law, "__name__", "spring_law")
         drive = S.LawDrive(law=spring_law, damping=u.c)
-    latch = S.RigidLatch() if s.latch.rigid else S.SpringLatch(s.latch.stiffness, s.latch.damping)
     boom = S.Boom(length=u.L, EI=u.EI, mass_per_length=u.m_boom / u.L, tip_mass=u.m_tip,
                   EA=s.axial_factor * u.EI / u.L**2, direction=(0.0, 1.0), sense=-1, drive=drive,
-                  lock_angle=math.pi / 2, latch=latch, n_el=int(s.n_el), name="A")
+                  lock_angle=math.pi / 2, latch=s.latch, n_el=int(s.n_el), name="A")
     booms = (boom, replace(boom, sense=1, name="B")) if s.full else (boom,)
     return S.Scenario(hub=hub, booms=booms, end=S.End(time=tau_max, event="all-locked"), name="memo")
 

@@ -30,12 +30,17 @@ import time
 import numpy as np
 
 from .. import scenario as S
-from ..case import ParameterError
-from ..result import KINDS, Caveat, Concern, Failure, RunFailure, ScenarioResult, Shape, Status
+from ..case import ParameterError, positive, real
+from ..result import KINDS, Caveat, Concern, Failure, ScenarioResult, Shape, Status
 
 from . import assembly as A
 from . import geometry as G
-from . import run as R
+from . import hubs as HK
+from . import latches as LK
+from .budget import WALL_LIMIT, check_budget
+from .hubs import HUB_INERTIA_MIN, booms_inertia  # noqa: F401  (their home is models.hubs)
+from .solver import mass_matrix
+from .stages import EndReason, Run, StagedRunFailure, run_stages
 
 def _boom_nodes(b: A.BoomItems, Q) -> np.ndarray:
     """Absolute node coordinates (x, y, slope_x, slope_y) of boom b: samples x nodes x 4."""
@@ -84,16 +89,14 @@ def pin_energy(model: A.Model, b: A.BoomItems, X, hub) -> np.ndarray:
 def spring_energy(b: A.BoomItems, theta, locked) -> np.ndarray:
     """Energy of boom b's active root springs per sample (``locked``: bool per sample): the drives'
     potentials (spring, stop) before lock-up (or with NoLatch), the spring latch after it."""
-    drive, latch = b.boom.drive_potential(theta), np.zeros(len(theta))
-    if isinstance(b.boom.latch, S.SpringLatch):
-        latch = 0.5 * b.boom.latch.stiffness * (theta - b.boom.lock_angle) ** 2
-    on = ~locked | isinstance(b.boom.latch, S.NoLatch)
-    return np.where(on, drive, latch)
+    kind = LK.of(b.boom.latch)
+    drive, latch = b.boom.drive_potential(theta), kind.energy(b.boom.latch, theta, b.boom.lock_angle)
+    return np.where(~locked | kind.keeps_drive, drive, latch)
 
 
 def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
     """(t, stage, series) from the run's states; ``locked_at``: boom -> stage from which it is locked."""
-    M = R.mass_matrix(model)
+    M = mass_matrix(model)
     t = np.array([s[1] for s in states])
     stage = np.array([s[0] for s in states])
     Q, V = np.array([s[2] for s in states]), np.array([s[3] for s in states])
@@ -103,7 +106,7 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
     else:
         i = model.node_indices(model.hub_node)
         hub, hub_t = Q[:, i], V[:, i]      # copies (i is an index array): kept when V's hub rows are zeroed
-    massless = isinstance(model.scenario.hub, S.PrescribedHub)
+    massless = HK.of(model.scenario.hub).massless
     if massless:          # its body's mass only conditions the matrix (assembly.assemble): not counted
         V[:, i] = 0.0     # (V is this function's own array: from here only the energy and momenta read these rows)
     MV = (M @ V.T).T   # M symmetric: rows of V M
@@ -143,14 +146,14 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
     return t, stage, series
 
 
-def _latch_moments(model: A.Model, run: R.Run, t: np.ndarray, stage: np.ndarray, series: dict) -> None:
+def _latch_moments(model: A.Model, run: Run, t: np.ndarray, stage: np.ndarray, series: dict) -> None:
     """M_latch (assembly.latch_moment: M_root's sign, to which it converges with the mesh) from
     the latch sensors of the stages in which each boom is locked."""
     for k, st in enumerate(run.stages):
         for b in model.booms:
-            if b.index not in st.locked or f"{b.index}.lock" not in st.data:
+            torque = st.booms[b.index].lock
+            if b.index not in st.locked or torque is None:
                 continue
-            torque = st.data[f"{b.index}.lock"]
             rows = np.flatnonzero(stage == k)
             n = min(len(rows), len(torque))
             series[f"M_latch[{b.index}]"][rows[:n]] = A.latch_moment(b, torque[:n, -1])
@@ -197,13 +200,13 @@ def step_warnings(sc: S.Scenario) -> tuple[Caveat, ...]:
 
 def check_cost(sc: S.Scenario, allow_expensive: bool = False) -> None:
     """Refuse, before anything is built, a scenario Exudyn cannot count (more than 2^31 - 1 steps)
-    or, unless ``allow_expensive``, one beyond run.COST_LIMIT element-steps (every boom's n_el
+    or, unless ``allow_expensive``, one beyond budget.COST_LIMIT element-steps (every boom's n_el
     times the steps to end.time, + end.after with an end event: each step's state is kept for the
     outputs, ~64 bytes an element-step, 3 GiB at the limit) or with a dense linearisation beyond
-    run.DENSE_LIMIT (``run.check_budget``)."""
+    budget.DENSE_LIMIT (``budget.check_budget``)."""
     steps = math.ceil(sc.end.horizon / sc.dt)
     n_el = sum(b.n_el for b in sc.booms)
-    R.check_budget(steps, steps * n_el, 3 + sum(4 * (b.n_el + 1) for b in sc.booms), allow_expensive,
+    check_budget(steps, steps * n_el, 3 + sum(4 * (b.n_el + 1) for b in sc.booms), allow_expensive,
                    step=f"solver.dt = {sc.dt:g} to t = {sc.end.horizon:g}",
                    run=f"{steps:.3g} steps of {n_el} elements (every boom's n_el), each step's state kept")
 
@@ -228,23 +231,10 @@ def stiffest_mode(b: S.Boom) -> tuple[float, str]:
     each term alone (n_el 4 and 8, to 0.1 %)."""
     h, rho = b.length / b.n_el, b.mass_per_length
     k = sum(d.stiffness for d in b.drives if isinstance(d, (S.SpringDrive, S.StopDrive))) + \
-        (b.latch.stiffness if isinstance(b.latch, S.SpringLatch) else 0.0)
+        LK.of(b.latch).stiffness(b.latch)
     terms = {"EA": 92.0 * A.axial_stiffness(b) / (rho * h**2), "EI": 3600.0 * b.EI / (rho * h**4),
              "its root springs' stiffness": 405.0 * k / (rho * h**3)}
     return sum(terms.values()), max(terms, key=terms.get)
-
-
-HUB_INERTIA_MIN = 1e3 * np.finfo(float).eps
-"""The smallest inertia of a free hub over the booms' about its reference point (``booms_inertia``):
-the start accelerations solve with the rigid rotation of the whole system next to each boom's
-about its root, which differ by the hub's inertia alone; below eps of the booms' it is round-off
-and the matrix singular (measured: LinAlgError at 1e-17, runs at 1e-15), 1e3 eps keeps 3 digits."""
-
-
-def booms_inertia(sc: S.Scenario) -> float:
-    """An upper bound of the booms' (and tips') rotary inertia about the hub's reference point:
-    each boom's mass and tip mass at the distance of its tip, |root| + L, and the tip inertia."""
-    return sum((b.mass + b.tip_mass) * (math.hypot(*b.root) + b.length) ** 2 + b.tip_inertia for b in sc.booms)
 
 
 def check_representable(sc: S.Scenario) -> None:
@@ -252,10 +242,7 @@ def check_representable(sc: S.Scenario) -> None:
     EA (its own, or the default from EI / L^2) outside that range, a free hub's inertia lost in
     round-off next to the booms' (HUB_INERTIA_MIN), and a generalized-alpha step too long for a
     boom's stiffest mode (STIFF_STEP_LIMIT)."""
-    if isinstance(sc.hub, S.FreeHub) and sc.hub.inertia < HUB_INERTIA_MIN * booms_inertia(sc):
-        raise S.ScenarioError(f"hub.inertia = {sc.hub.inertia:g} is round-off next to the booms' inertia about the hub, "
-                              f"~{booms_inertia(sc):.3g}: it must be at least {HUB_INERTIA_MIN:.3g} of it, "
-                              f"{HUB_INERTIA_MIN * booms_inertia(sc):.3g}")
+    HK.of(sc.hub).check(sc.hub, sc)
     for i, b in enumerate(sc.booms):
         EA = A.axial_stiffness(b)
         if not 1 / S.MAGNITUDE <= EA <= S.MAGNITUDE:
@@ -277,7 +264,7 @@ def check_request(sc: S.Scenario, shapes_at=(), allow_expensive: bool = False) -
     (one or several, in [0, end.time], or to end.time + end.after with an end event; returned as
     a tuple), the cost (``check_cost``) and what the scenario's ranges leave to combinations
     (``check_representable``)."""
-    at = tuple(R.real("shapes_at", x) for x in np.atleast_1d(np.asarray(shapes_at, dtype=object)))
+    at = tuple(real("shapes_at", x) for x in np.atleast_1d(np.asarray(shapes_at, dtype=object)))
     late = [x for x in at if not 0 <= x <= sc.end.horizon]
     if late:
         what = "end.time + end.after" if sc.end.event else "end.time"
@@ -287,7 +274,7 @@ def check_request(sc: S.Scenario, shapes_at=(), allow_expensive: bool = False) -
     return at
 
 
-def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WALL_LIMIT,
+def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = WALL_LIMIT,
                       on_step=None, allow_expensive: bool = False) -> ScenarioResult:
     """Run scenario ``sc`` (its solver settings and end) and return its outputs; a breakdown is
     Status.FAILED with its Failure and what was computed before it, a scenario with an end
@@ -299,7 +286,7 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
     guard (``check_cost``)."""
     if not isinstance(sc, S.Scenario):
         raise ParameterError(f"scenario must be a boomdeploy.scenario.Scenario, got {sc!r}")
-    R.positive("wall_limit", wall_limit)
+    positive("wall_limit", wall_limit)
     at = check_request(sc, shapes_at, allow_expensive)
     start = time.perf_counter()
     with S.law_time_limit(sc.solver.law_time_limit):   # every law evaluation of the run, linearisations too
@@ -307,8 +294,8 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
         states = []
         failure, reason = None, ""
         try:
-            run = R.run_stages(model, deadline=start + wall_limit, states=states, on_step=on_step)
-        except RunFailure as err:
+            run = run_stages(model, deadline=start + wall_limit, states=states, on_step=on_step)
+        except StagedRunFailure as err:
             run, failure, reason = err.partial, err.failure, err.reason
         locked_at = {b.index: 0 for b in model.booms if b.boom.clamped}
         for x in run.lockups:
@@ -318,18 +305,18 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = R.WAL
     _latch_moments(model, run, t, stage, series)
     if failure is not None:
         status = Status.FAILED
-    elif run.ended == "no-lockup":
+    elif run.ended is EndReason.NO_LOCKUP:
         status, reason = Status.NO_LOCKUP, f"the end event {sc.end.event!r} did not come by t = {sc.end.time:g}"
     else:
         clamped, free = sum(b.clamped for b in sc.booms), sum(b.free for b in sc.booms)
         all_locked = clamped + free + len(run.lockups) == len(sc.booms)
         status = Status.LOCKED if all_locked else Status.NO_LOCKUP
-        end = f"at t = {t[-1]:g} (stopped by on_step)" if run.ended == "stopped" else f"at t = {sc.end.time:g}"
+        end = f"at t = {t[-1]:g} (stopped by on_step)" if run.ended is EndReason.STOPPED else f"at t = {sc.end.time:g}"
         reason = (f"{len(run.lockups)} lock-up(s)" + (f", first at t = {run.lockups[0].time:.12g}" if run.lockups else "")
                   + (f", {clamped} boom(s) clamped from the start" if clamped else "")
                   + (f", {free} boom(s) without a lock (lock angle pi)" if free else "")
                   + ("" if all_locked else f"; {len(sc.booms) - clamped - free - len(run.lockups)} boom(s) still deploying "
-                     f"{end}") + ("; stopped by on_step" if run.ended == "stopped" and all_locked else ""))
+                     f"{end}") + ("; stopped by on_step" if run.ended is EndReason.STOPPED and all_locked else ""))
     info = {**run.info, "wall_time_s": time.perf_counter() - start, "n_ode2": model.mbs.systemData.ODE2Size(),
             "dt": sc.dt}
     return ScenarioResult(scenario=sc, status=status, reason=reason, t=t, stage=stage, series=series,

@@ -9,7 +9,7 @@ from scipy.optimize import brentq
 from boomdeploy import Case, ParameterError, Status
 from boomdeploy.result import Failure, RunFailure
 from boomdeploy.models import Latch, build_model, deploy, spec
-from boomdeploy.models import run
+from boomdeploy.models import run, solver
 
 
 def memo_linear(k, m_T):
@@ -88,7 +88,7 @@ def test_y_momentum_conserved_with_free_hub():
         return True
 
     model.mbs.SetPostStepUserFunction(record)
-    assert run._solve(model, ss) is None
+    assert solver.solve(model, ss) is None
     assert max(abs(np.array(hub))) > 0.1                 # the hub does move
     assert max(abs(np.array(P))) < 1e-9 * max(abs(np.array(hub)))
 
@@ -106,7 +106,7 @@ def test_half_model_equals_full_model():
 def test_plastic_latch_stops_root_rotation_and_keeps_admissible_momentum():
     model = build_model(spec(Case(k=0.5, m_R=1.0), n_el=6))
     ss = run.settings(2e-3, 0.0, 1.2, 0.8, scenario=model.scenario, from_rest=True)
-    assert run._solve(model, ss) is None       # a deploying state: root turning, boom bent
+    assert solver.solve(model, ss) is None       # a deploying state: root turning, boom bent
     q, v = (np.array(x) for x in model.coordinates())
     assert model.outputs(q, v)[1] > 0.5
     v_plus, e_lost = run.latch(model, q, v, ss)
@@ -180,7 +180,7 @@ def _first_steps(model, ss, n_steps):
     ss.timeIntegration.numberOfSteps = n_steps
     model.set_deployed(locked=False)
     try:
-        run._solve(model, ss)
+        solver.solve(model, ss)
     except RunFailure as err:
         assert err.failure is Failure.SOLVER
         return False
@@ -259,7 +259,7 @@ def test_newton_tolerance_is_converged(k, monkeypatch):
     one, tau_D and w_lock agree to 1e-6 (the discretisation error is ~1e-4, docs/models.md)."""
     case = Case(k, zeta=0.02)
     a = deploy(case, n_el=8, dtau=1e-3)
-    monkeypatch.setattr(run, "_NEWTON_RTOL", run._NEWTON_RTOL / 100)
+    monkeypatch.setattr(solver, "_NEWTON_RTOL", solver._NEWTON_RTOL / 100)
     b = deploy(case, n_el=8, dtau=1e-3)
     assert abs(a.tau_D - b.tau_D) < 1e-6 and abs(a.w_lock - b.w_lock) < 1e-6
 
