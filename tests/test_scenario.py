@@ -16,7 +16,7 @@ from exudyn.itemInterface import (CoordinateConstraint, MarkerBodyRigid, MarkerN
 from boomdeploy import Case, Concern, ParameterError
 from boomdeploy import scenario as S
 from boomdeploy.models import assembly as A
-from boomdeploy.models import build_model, memo_scenario, run, spec
+from boomdeploy.models import build_model, memo_scenario, run, solver, spec
 
 
 def boom(**kw):
@@ -222,7 +222,7 @@ def test_symmetric_scenario_equals_the_half_model(monkeypatch):
     the half model: one boom on a hub guided along the symmetry axis with half the hub mass.  Two
     different systems: Newton is converged far below the 1e-9 compared (the default 1e-6 relative
     tolerance leaves ~3e-8 between them)."""
-    monkeypatch.setattr(run, "_NEWTON_RTOL", 1e-10)
+    monkeypatch.setattr(solver, "_NEWTON_RTOL", 1e-10)
     a = math.radians(30.0)
     axis = (-math.sin(a), math.cos(a))
     b = boom(direction=axis, drive=S.SpringDrive(1.0, 0.05))
@@ -241,7 +241,7 @@ def test_symmetric_scenario_equals_the_half_model(monkeypatch):
 
 
 def test_three_equal_booms_on_a_fixed_hub_are_the_single_boom(monkeypatch):
-    monkeypatch.setattr(run, "_NEWTON_RTOL", 1e-10)   # as above: two systems, compared to 1e-8
+    monkeypatch.setattr(solver, "_NEWTON_RTOL", 1e-10)   # as above: two systems, compared to 1e-8
     single = S.Scenario(hub=S.FixedHub(), booms=(boom(),), end=S.End(4.0, event="all-locked"))
     tri = S.Scenario(hub=S.FixedHub(), end=S.End(4.0, event="all-locked"),
                      booms=tuple(boom(root=(0.2 * math.cos(a), 0.2 * math.sin(a)), direction=(math.cos(a), math.sin(a)))

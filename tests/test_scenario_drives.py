@@ -12,7 +12,7 @@ from boomdeploy import Case, ParameterError, SIBoom
 from boomdeploy import scenario as S
 from boomdeploy.case import UNITS
 from boomdeploy.models import assembly as A
-from boomdeploy.models import deploy, memo_scenario, run, si_scenario
+from boomdeploy.models import deploy, memo_scenario, run, si_scenario, solver
 from boomdeploy.models.outputs import simulate_scenario
 
 
@@ -194,7 +194,7 @@ def test_state_names_in_expressions():
 def test_law_damping_is_the_spring_drives_damper(monkeypatch):
     """LawDrive(law, damping=c) is T = law - c theta_dot: the same run as SpringDrive(k, c) (two code
     paths, C++ and Python, compared with Newton converged far below 1e-9)."""
-    monkeypatch.setattr(run, "_NEWTON_RTOL", 1e-10)
+    monkeypatch.setattr(solver, "_NEWTON_RTOL", 1e-10)
     end = S.End(4.0, event="all-locked")
     a = S.Scenario(hub=S.GuidedHub(mass=1.5), end=end, booms=(law_boom(None, drive=S.SpringDrive(1.0, 0.3),
                                                                        lock_angle=math.pi / 2, latch=S.RigidLatch()),))
@@ -208,7 +208,7 @@ def test_law_damping_is_the_spring_drives_damper(monkeypatch):
 def test_memo_spring_law_and_zeta(monkeypatch, own_damper):
     """The memo builder's rule: the Case's damper acts on top of a spring law.  Both ways give the
     built-in damped spring: an undamped law with Case.zeta, or a law with its own damper and zeta = 0."""
-    monkeypatch.setattr(run, "_NEWTON_RTOL", 1e-10)
+    monkeypatch.setattr(solver, "_NEWTON_RTOL", 1e-10)
     case = Case(k=0.3, zeta=0.05)
     c = 2 * case.zeta * case.k
 
