@@ -3,16 +3,33 @@
 ``deploy(case, ...)`` gives a ``Deployment`` on the memo's tau with error bars (models/accuracy.py);
 ``spec``/``build_model``/``simulate`` are the builder API of the memo's case; any other
 configuration is a ``boomdeploy.scenario.Scenario`` run by ``simulate_scenario`` (models/outputs.py)
-on ``run_stages`` (models/run.py) over its assembly (models/assembly.py); ``settings`` are the
+on ``run_stages`` (models/stages.py) over its assembly (models/assembly.py); ``settings`` are the
 tuned Exudyn solver settings (fixed steps, generalized-alpha, Newton tolerances scaled to the
-residual's round-off) for one's own Exudyn scripts.  See docs/models.md.
+residual's round-off) for one's own Exudyn scripts.  See docs/models.md.  The names below are
+loaded on first use, so that ``boomdeploy.models.geometry`` (pure numpy, for any engine) loads
+no Exudyn.
 """
-from .accuracy import Accuracy, Discretisation, deploy
-from .build import (Latch, Model, Spec, Units, axial_factor_for, build_model, memo_scenario, scenario_of, si_scenario,
-                    spec, units)
-from .outputs import ScenarioResult, simulate_scenario
-from .run import Run, run_stages, settings, simulate
+from __future__ import annotations
+
+import importlib
+
+_LAZY = {"deploy": ".accuracy", "Accuracy": ".accuracy", "Discretisation": ".accuracy",
+         **{name: ".build" for name in ("Latch", "Model", "Spec", "Units", "axial_factor_for", "build_model",
+                                        "memo_scenario", "scenario_of", "si_scenario", "spec", "units")},
+         "ScenarioResult": ".outputs", "simulate_scenario": ".outputs",
+         "Run": ".stages", "EndReason": ".stages", "StagedRunFailure": ".stages", "run_stages": ".stages",
+         "settings": ".solver", "simulate": ".memo"}
 
 __all__ = ["deploy", "Accuracy", "Discretisation", "simulate", "spec", "build_model", "Spec", "Latch", "Model",
            "Units", "units", "axial_factor_for", "memo_scenario", "si_scenario", "scenario_of", "run_stages", "Run",
-           "simulate_scenario", "ScenarioResult", "settings"]
+           "EndReason", "StagedRunFailure", "simulate_scenario", "ScenarioResult", "settings"]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name], __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

@@ -1,5 +1,6 @@
 """Physics checks of the Exudyn boom model (coarse meshes, short runs)."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -7,8 +8,11 @@ from scipy.linalg import null_space
 from scipy.optimize import brentq
 
 from boomdeploy import Case, ParameterError, Status
+from boomdeploy import scenario as S
 from boomdeploy.result import Failure, RunFailure
-from boomdeploy.models import Latch, build_model, deploy, spec
+from boomdeploy.models import Latch, build_model, deploy, memo_scenario, spec
+from boomdeploy.models import assembly as A
+from boomdeploy.models import geometry as G
 from boomdeploy.models import run, solver
 
 
@@ -131,7 +135,7 @@ def test_latch_energy_loss_shrinks_with_refinement():
     assert losses[0] > losses[1] > losses[2] > 0
 
 
-@pytest.mark.parametrize("latch, last", [(Latch(), 5e-3), (Latch(50.0, 0.0), 1e-2)])
+@pytest.mark.parametrize("latch, last", [(S.RigidLatch(), 5e-3), (S.SpringLatch(50.0, 0.0), 1e-2)])
 def test_two_root_moments_agree(latch, last):
     """EI kappa at the root and the moment the latch applies there (rigid, or an undamped spring:
     a damper's torque c theta' jumps at engagement, the curvature cannot; the spring latch's had
@@ -168,7 +172,7 @@ def test_results_do_not_move_with_axial_stiffness():
 
 def test_compliant_damped_latch():
     d = deploy(Case(k=0.1), n_el=4, dtau=1e-3, post_lock_periods=2.0,
-               latch=Latch(stiffness=50.0, damping=0.5))
+               latch=S.SpringLatch(stiffness=50.0, damping=0.5))
     assert d.locked and d.info["latch_energy_lost"] == 0.0
     assert np.all(np.isfinite(d.post_lock.M_R)) and d.post_lock.M_R_peak > 0
 
@@ -277,3 +281,180 @@ def test_locked_frequency_is_the_beam_modes_on_fine_meshes_too(m_R):
     exact = postlock.modes(case, 3).omega_1
     for n in (16, 64, 128):
         assert run.locked_frequency(spec(case, n_el=n)) == pytest.approx(exact, rel=1e-5), n
+
+
+# --- the parts of models/: end reasons, dispatch, geometry, the latch projection -----------------
+
+def test_every_end_reason_has_its_message_and_a_run_ends_with_one():
+    from boomdeploy.models.stages import EndReason
+    assert len({r.value for r in EndReason}) == len(EndReason)
+    for r in EndReason:
+        assert isinstance(r.value, str) and isinstance(r.message, str) and len(r.message) > 10, r
+    model = build_model(spec(Case(k=1.0), n_el=2))
+    r = run.run_stages(model, dt=1e-2)
+    assert r.ended is EndReason.EVENT and len(r.lockups) == 1
+    r = run.run_stages(model, dt=1e-2, end=S.End(time=0.2))
+    assert r.ended is EndReason.END_TIME and not r.lockups
+    r = run.run_stages(model, dt=1e-2, end=S.End(time=0.2, event="all-locked"))
+    assert r.ended is EndReason.NO_LOCKUP
+    r = run.run_stages(model, dt=1e-2, on_step=lambda mbs, t: t < 0.1)
+    assert r.ended is EndReason.STOPPED
+
+
+def test_a_failure_carries_the_partial_run(monkeypatch):
+    """A breakdown in the stage after a lock-up (the wall clock, here forced in the first step
+    after the latch) raises StagedRunFailure, a RunFailure whose ``partial`` holds the first stage,
+    its lock-up and the cut second stage; the scenario's result keeps that lock-up."""
+    from boomdeploy.models.outputs import simulate_scenario
+    from boomdeploy.models.stages import EndReason, Run, StagedRunFailure
+    call = solver.StepWatch.__call__
+
+    def late(self, mbs, t):
+        if self.restart and self.t_last is not None:
+            self.timeout = True
+            return False
+        return call(self, mbs, t)
+
+    monkeypatch.setattr(solver.StepWatch, "__call__", late)
+    sc = replace(memo_scenario(Case(k=1.0), n_el=2), end=S.End(time=10.0, event="all-locked", after=1.0),
+                 solver=S.Solver(dt=1e-2))
+    model = A.assemble(sc)
+    with pytest.raises(StagedRunFailure) as info:
+        run.run_stages(model)
+    err = info.value
+    assert isinstance(err, RunFailure) and err.failure is Failure.WALL_CLOCK
+    assert isinstance(err.partial, Run) and err.partial.ended is EndReason.FAILED
+    assert len(err.partial.lockups) == 1 and len(err.partial.stages) == 2
+    first, cut = err.partial.stages
+    assert first.t1 == err.partial.lockups[0].time == cut.t0 and cut.t1 > cut.t0
+    assert first.locked == frozenset() and cut.locked == {0}
+    r = simulate_scenario(sc)
+    assert r.status is Status.FAILED and r.failure is Failure.WALL_CLOCK and len(r.lockups) == 1
+
+
+def test_every_hub_and_latch_kind_has_its_behaviour():
+    from boomdeploy.models import hubs, latches
+    assert set(S.HUBS.values()) <= set(hubs.HUB_KINDS)
+    assert set(S.LATCHES.values()) <= set(latches.LATCH_KINDS)
+    for cls in S.HUBS.values():
+        assert hubs.of(cls.__new__(cls)) is hubs.HUB_KINDS[cls]
+    with pytest.raises(ParameterError, match="register"):
+        hubs.of(object())
+    with pytest.raises(ParameterError, match="register"):
+        latches.of(object())
+    assert latches.of(S.RigidLatch()).jumps and not latches.of(S.SpringLatch(1.0)).jumps
+    assert latches.of(S.NoLatch()).keeps_drive
+
+
+def test_a_new_hub_kind_is_its_definition_and_one_registry_entry(monkeypatch):
+    """A toy hub kind, a rail along y, defined here and given its Exudyn behaviour through
+    models.hubs alone: the memo's half model on it is the one on GuidedHub, to the bit."""
+    from dataclasses import dataclass
+    from boomdeploy.models import hubs
+
+    @dataclass(frozen=True)
+    class Rail:
+        mass: float
+        kind = "rail"
+
+        def check(self, where="hub"):
+            pass
+
+    def on_rail(hub, coords):
+        coords.fix(0)        # x
+        coords.fix(2)        # the angle
+        return ()
+
+    monkeypatch.setitem(S.HUBS, "rail", Rail)
+    monkeypatch.setitem(hubs.HUB_KINDS, Rail, hubs.HubKind(
+        body=lambda hub, sc: (hub.mass, 0.5 * hub.mass * (0.1 * max(b.length for b in sc.booms)) ** 2),
+        constrain=on_rail, turns=False, rigid_modes=lambda hub, ux, uy, ur: [uy]))
+    guided = replace(memo_scenario(Case(k=1.0, m_R=1.0), n_el=2), solver=S.Solver(dt=1e-2))
+    rail = replace(guided, hub=Rail(mass=guided.hub.mass))
+    a, b = (run.run_stages(A.assemble(sc)) for sc in (guided, rail))
+    assert a.lockups == b.lockups and a.lockups[0].time > 0.5
+    np.testing.assert_array_equal(a.stages[0].hub.pose, b.stages[0].hub.pose)
+    assert abs(b.stages[0].hub.pose[-1, 2]) > 1e-3          # the rail's hub moved along y
+
+
+def test_the_builder_latch_is_the_scenario_latch():
+    assert Latch() == S.RigidLatch() and Latch(50.0, 0.5) == S.SpringLatch(50.0, 0.5)
+    assert spec(Case(k=1.0)).latch == S.RigidLatch()
+    with pytest.raises(ParameterError, match="latch"):
+        spec(Case(k=1.0), latch=S.NoLatch())
+
+
+@pytest.mark.parametrize("sense", [1, -1])
+def test_a_straight_boom_has_its_root_angle_and_no_tip_deflection(sense):
+    direction, L = (0.6, 0.8), 2.0
+    thetas = np.linspace(-3.0, 3.0, 13)
+    for hub_angle in (0.0, 0.7):
+        d = G.turned(direction, hub_angle)
+        for theta in thetas:         # one state (math)
+            e1 = G.turned(d, theta, sense)
+            root = (0.3, -0.2)
+            tip = (root[0] + L * e1[0], root[1] + L * e1[1])
+            assert G.root_angle(e1, d, sense) == pytest.approx(theta, abs=1e-14)
+            assert G.tip_deflection(root, tip, G.root_tangent(d, theta, sense), sense) == pytest.approx(0.0, abs=1e-14)
+        # a history (numpy)
+        D = G.turned(direction, np.full_like(thetas, hub_angle))
+        E1 = G.turned(D, thetas, sense)
+        np.testing.assert_allclose(G.root_angle(E1, D, sense), thetas, atol=1e-14)
+        roots = np.zeros((2, len(thetas)))
+        tips = roots + L * np.array(E1)
+        np.testing.assert_allclose(G.tip_deflection(roots, tips, G.root_tangent(D, thetas, sense), sense), 0.0,
+                                   atol=1e-14)
+
+
+def test_root_rate_is_the_slope_rate_relative_to_the_hub():
+    phi, phi_dot, hub_rate = 0.4, 1.5, 0.25
+    slope = (2.0 * math.cos(phi), 2.0 * math.sin(phi))           # |r'| = 2: the rate divides it out
+    slope_t = (-2.0 * math.sin(phi) * phi_dot, 2.0 * math.cos(phi) * phi_dot)
+    assert G.root_rate(slope, slope_t, hub_rate, 1) == pytest.approx(phi_dot - hub_rate, rel=1e-15)
+    assert G.root_rate(slope, slope_t, hub_rate, -1) == pytest.approx(hub_rate - phi_dot, rel=1e-15)
+
+
+@pytest.mark.parametrize("sense", [1, -1])
+def test_a_circular_arc_has_its_curvature_and_tip_deflection(sense):
+    """A boom bent to a circular arc of radius R from a root tangent e1, turning towards e2 =
+    rot90(e1): its tip is at R sin(L/R) e1 + R (1 - cos(L/R)) e2, so w = -sense R (1 - cos(L/R)),
+    and the curvature r' x r'' / |r'|^2 is 1/R (the cubic Hermite element's to O(h^2))."""
+    R, L, theta = 1.5, 1.0, 0.3
+    d = (0.0, 1.0)
+    e1 = G.turned(d, theta, sense)
+    e2 = G.rot90(e1)
+
+    def point(s):                    # position and unit tangent at arc length s
+        a = s / R
+        return (R * math.sin(a) * e1[0] + R * (1 - math.cos(a)) * e2[0],
+                R * math.sin(a) * e1[1] + R * (1 - math.cos(a)) * e2[1],
+                math.cos(a) * e1[0] + math.sin(a) * e2[0], math.cos(a) * e1[1] + math.sin(a) * e2[1])
+
+    tip = point(L)
+    assert G.root_angle(point(0.0)[2:], d, sense) == pytest.approx(theta, abs=1e-15)
+    assert G.tip_deflection((0.0, 0.0), tip[:2], e1, sense) == pytest.approx(-sense * R * (1 - math.cos(L / R)),
+                                                                            rel=1e-14)
+    for h in (0.1, 0.01):
+        kappa = G.root_curvature(point(0.0), point(h), h)[0]
+        assert kappa == pytest.approx(1 / R, rel=0.02 * (h / 0.1) ** 2)
+    # a cubic centre line is the element's own: kappa(0) = 2a exactly for y = a x^2 + b x^3
+    a, b, h = 0.7, -0.4, 0.3
+    kappa = G.root_curvature([0.0, 0.0, 1.0, 0.0], [h, a * h**2 + b * h**3, 1.0, 2 * a * h + 3 * b * h**2], h)
+    assert kappa[0] == pytest.approx(2 * a, rel=1e-13)
+
+
+def test_the_plastic_impact_is_the_closed_form_of_two_masses():
+    """Two masses locked together (G = [1, -1]): they move on at the common velocity, momentum
+    kept, the energy m1 m2 / (m1 + m2) (v1 - v2)^2 / 2 lost; dense and sparse alike."""
+    from scipy.sparse import csc_matrix
+    from scipy.sparse.linalg import splu
+    from boomdeploy.impact import plastic_impact
+    m1, m2, v1, v2 = 2.0, 3.0, 1.5, -0.5
+    M, G_, v = np.diag([m1, m2]), np.array([[1.0, -1.0]]), np.array([v1, v2])
+    v_plus, lost = plastic_impact(M, G_, v)
+    np.testing.assert_allclose(v_plus, (m1 * v1 + m2 * v2) / (m1 + m2), rtol=1e-15)
+    assert lost == pytest.approx(0.5 * m1 * m2 / (m1 + m2) * (v1 - v2) ** 2, rel=1e-14)
+    Ms = csc_matrix(M)
+    v_sparse, lost_sparse = plastic_impact(Ms, G_, v, solve=splu(Ms).solve)
+    np.testing.assert_allclose(v_sparse, v_plus, rtol=1e-15)
+    assert lost_sparse == pytest.approx(lost, rel=1e-15)
