@@ -39,7 +39,7 @@ tau ~ 2 below the threshold and earlier above it (docs/reproduce.md)."""
 
 RESOLUTION = 1e4
 """The driving torque k pi/2 must be this many times the round-off floor of the elastic forces
-(run.residual_floor): Newton's absolute tolerance sits 10x above that floor, so the root's
+(solver.residual_floor): Newton's absolute tolerance sits 10x above that floor, so the root's
 acceleration is resolved to ~1e-3 relative.  Measured: below a ratio of ~2e2 tau_D departs from
 the rigid limit by ~1e-3 (k = 1e-8, n_el = 32)."""
 
@@ -263,7 +263,7 @@ class Plan:
 def check_cost(case: Case, first: Discretisation, *, tau_max: float, post_lock_periods: float | None,
                full: bool, estimate: bool, allow_expensive: bool) -> float:
     """Refuse, before anything is built, a run Exudyn cannot count (more than 2^31 - 1 steps in one
-    stage) or, unless ``allow_expensive``, one estimated beyond run.COST_LIMIT element-steps:
+    stage) or, unless ``allow_expensive``, one estimated beyond budget.COST_LIMIT element-steps:
     the answer's run and its companion (a refinement beyond them is bounded by tol.wall).
     Returns their element-steps."""
     runs = (first, first.coarser()) if estimate else (first,)

@@ -87,7 +87,7 @@ at k = 1e-7 and 1e-8), at 1e3 it agrees with 1e5 within 3e-5 in tau_D and w_lock
 def axial_factor_for(k: float) -> float:
     """EA L^2 / EI for stiffness parameter k: the same small axial strain at every k, so the
     boom is inextensible where k is large and the axial terms' round-off (~ EA) stays far below
-    the driving torque k pi/2 where k is small (see run.residual_floor)."""
+    the driving torque k pi/2 where k is small (see solver.residual_floor)."""
     return max(AXIAL_MIN, k / AXIAL_STRAIN)
 
 

@@ -170,7 +170,7 @@ def _prescribed_start(hub: S.PrescribedHub):
 register(S.FixedHub, HubKind(body=lambda hub, sc: None, rigid_modes=lambda hub, ux, uy, ur: [], turns=False))
 register(S.GuidedHub, HubKind(body=_guided_body, constrain=_guided_constraints, turns=False,
                               rigid_modes=lambda hub, ux, uy, ur: [hub.direction[0] * ux + hub.direction[1] * uy]))
-register(S.FreeHub, HubKind(body=lambda hub, sc: (hub.mass, hub.inertia), rigid_modes=lambda hub, ux, uy, ur: [ux, uy, ur],
-                            check=_free_hub_check))
+register(S.FreeHub, HubKind(body=lambda hub, sc: (hub.mass, hub.inertia),
+                            rigid_modes=lambda hub, ux, uy, ur: [ux, uy, ur], check=_free_hub_check))
 register(S.PrescribedHub, HubKind(body=_prescribed_body, constrain=_prescribed_constraints, start=_prescribed_start,
                                   rigid_modes=lambda hub, ux, uy, ur: [], massless=True))

@@ -129,7 +129,7 @@ def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
         H += (-X[..., 1] * B[..., 0] + X[..., 0] * B[..., 1] - X[..., 3] * B[..., 2] + X[..., 2] * B[..., 3]).sum(axis=1)
         slope = (X[:, 0, 2], X[:, 0, 3])
         d = G.turned(b.direction, hub[:, 2])     # the start direction carried by the hub
-        # followed continuously, as the run does (run.RootAngles): atan2 wraps at pi, the boom does not
+        # followed continuously, as the run does (lockup.RootAngles): atan2 wraps at pi, the boom does not
         theta = np.unwrap(G.root_angle(slope, d, b.sense))
         series[f"theta[{k}]"] = theta
         series[f"theta_dot[{k}]"] = G.root_rate(slope, (V[:, idx[0, 2]], V[:, idx[0, 3]]), hub_t[:, 2], b.sense)
@@ -282,7 +282,7 @@ def simulate_scenario(sc: S.Scenario, *, shapes_at=(), wall_limit: float = WALL_
     shapes_at: instants (one or several, ``check_request``) of the boom shapes, each at the
     nearest step the run reached (none beyond the end of a run that stopped early).
     on_step: the user's post-step function ``on_step(mbs, t)``, called after every step the run
-    keeps; False ends the run there (``run.run_stages``).  allow_expensive: run beyond the cost
+    keeps; False ends the run there (``stages.run_stages``).  allow_expensive: run beyond the cost
     guard (``check_cost``)."""
     if not isinstance(sc, S.Scenario):
         raise ParameterError(f"scenario must be a boomdeploy.scenario.Scenario, got {sc!r}")

@@ -5,12 +5,18 @@ state (models/start.py), the staged run (models/stages.py) and the memo's own ca
 """
 from __future__ import annotations
 
-from .budget import (COST_LIMIT, DENSE_LIMIT, MAX_STEPS, SECONDS_PER_ELEMENT_STEP, WALL_LIMIT,  # noqa: F401
-                     check_budget, estimated_cost)
-from .lockup import SIMULTANEOUS, RootAngles, latch, locate  # noqa: F401
-from .memo import check_run, locked_frequency, simulate  # noqa: F401
-from .solver import (VERLET_SAFETY, Sigint, StepWatch, check_verlet_step, force_scale, linearized,  # noqa: F401
-                     mass_matrix, residual_floor, settings, time_word, user_step, verlet_dt_limit)
-from .stages import EndReason, Run, Stage, StagedRunFailure, run_stages  # noqa: F401
-from .start import start_state  # noqa: F401
-from ..result import LockUp  # noqa: F401  (tests/test_scenario_drives.py reads run.LockUp)
+from ..result import LockUp
+from .budget import (COST_LIMIT, DENSE_LIMIT, MAX_STEPS, SECONDS_PER_ELEMENT_STEP, WALL_LIMIT, check_budget,
+                     estimated_cost)
+from .lockup import SIMULTANEOUS, RootAngles, latch, locate
+from .memo import check_run, locked_frequency, simulate
+from .solver import (VERLET_SAFETY, Sigint, StepWatch, check_verlet_step, force_scale, linearized, mass_matrix,
+                     residual_floor, settings, time_word, user_step, verlet_dt_limit)
+from .stages import EndReason, Run, Stage, StagedRunFailure, run_stages
+from .start import start_state
+
+__all__ = ["COST_LIMIT", "DENSE_LIMIT", "MAX_STEPS", "SECONDS_PER_ELEMENT_STEP", "WALL_LIMIT", "check_budget",
+           "estimated_cost", "SIMULTANEOUS", "RootAngles", "latch", "locate", "check_run", "locked_frequency",
+           "simulate", "VERLET_SAFETY", "Sigint", "StepWatch", "check_verlet_step", "force_scale", "linearized",
+           "mass_matrix", "residual_floor", "settings", "time_word", "user_step", "verlet_dt_limit", "EndReason",
+           "Run", "Stage", "StagedRunFailure", "run_stages", "start_state", "LockUp"]

@@ -223,7 +223,8 @@ class StagedRun:
         if watch.timeout:
             raise RunFailure(Failure.WALL_CLOCK, watch.stopped_at())
         if self.blown:
-            raise RunFailure(Failure.BLOW_UP, f"motion blew up (|coordinate| > {_BLOW_UP} L) near t = {watch.t_last:.4g}")
+            raise RunFailure(Failure.BLOW_UP,
+                             f"motion blew up (|coordinate| > {_BLOW_UP} L) near t = {watch.t_last:.4g}")
         if watch.user_stop:
             self._close(watch.t_last, data)
             return EndReason.STOPPED

@@ -34,7 +34,7 @@ def rigid_modes(model: A.Model) -> list:
 def set_pendulum_start_acceleration(model: A.Model) -> None:
     """Start accelerations from rest: the rigid-boom part of the consistent ones.
 
-    The consistent a_0 = M^-1 F is singular at the root on fine meshes (see ``settings``), zero
+    The consistent a_0 = M^-1 F is singular at the root on fine meshes (see ``solver.settings``), zero
     a_0 instead makes generalized-alpha's first step miss the pendulum's acceleration, a time
     shift O(dtau) of the whole deployment.  So a_0 = U (U^T M U)^-1 U^T F, the Galerkin projection
     of M a = F onto the columns of U: the rigid rotation of each deploying boom about its root
