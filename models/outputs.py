@@ -97,9 +97,9 @@ def spring_energy(b: A.BoomItems, theta, locked) -> np.ndarray:
 def histories(model: A.Model, states: list, locked_at: dict) -> tuple:
     """(t, stage, series) from the run's states; ``locked_at``: boom -> stage from which it is locked."""
     M = mass_matrix(model)
-    t = np.array([s[1] for s in states])
-    stage = np.array([s[0] for s in states])
-    Q, V = np.array([s[2] for s in states]), np.array([s[3] for s in states])
+    t = np.array([s.t for s in states])
+    stage = np.array([s.stage for s in states])
+    Q, V = np.array([s.q for s in states]), np.array([s.v for s in states])
     N = len(t)
     if model.hub_node is None:
         hub, hub_t = np.zeros((N, 3)), np.zeros((N, 3))
@@ -162,14 +162,14 @@ def _latch_moments(model: A.Model, run: Run, t: np.ndarray, stage: np.ndarray, s
 def shapes(model: A.Model, states: list, at) -> tuple:
     """Node positions of every boom at the steps nearest to the instants ``at`` that the run
     reached (up to half a step beyond its last)."""
-    t = np.array([s[1] for s in states])
+    t = np.array([s.t for s in states])
     out = []
     dt = model.scenario.dt
     for when in at:
         if when > t[-1] + 0.5 * dt:
             continue
         k = int(np.argmin(np.abs(t - when)))
-        q = states[k][2]
+        q = states[k].q
         for b in model.booms:
             X = _boom_nodes(b, q[None])[0]
             out.append(Shape(t=float(t[k]), boom=b.index, x=X[:, 0], y=X[:, 1]))

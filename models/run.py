@@ -12,11 +12,11 @@ from .lockup import SIMULTANEOUS, RootAngles, latch, locate
 from .memo import check_run, locked_frequency, simulate
 from .solver import (VERLET_SAFETY, Sigint, StepWatch, check_verlet_step, force_scale, linearized, mass_matrix,
                      residual_floor, settings, time_word, user_step, verlet_dt_limit)
-from .stages import EndReason, Run, Stage, StagedRunFailure, run_stages
+from .stages import EndReason, Run, Stage, StagedRunFailure, StepState, run_stages
 from .start import start_state
 
 __all__ = ["COST_LIMIT", "DENSE_LIMIT", "MAX_STEPS", "SECONDS_PER_ELEMENT_STEP", "WALL_LIMIT", "check_budget",
            "estimated_cost", "SIMULTANEOUS", "RootAngles", "latch", "locate", "check_run", "locked_frequency",
            "simulate", "VERLET_SAFETY", "Sigint", "StepWatch", "check_verlet_step", "force_scale", "linearized",
            "mass_matrix", "residual_floor", "settings", "time_word", "user_step", "verlet_dt_limit", "EndReason",
-           "Run", "Stage", "StagedRunFailure", "run_stages", "start_state", "LockUp"]
+           "Run", "Stage", "StagedRunFailure", "StepState", "run_stages", "start_state", "LockUp"]

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import Enum
+from typing import NamedTuple
 
 import exudyn as exu
 import numpy as np
@@ -39,6 +40,16 @@ class EndReason(Enum):
         member._value_ = value
         member.message = message
         return member
+
+
+class StepState(NamedTuple):
+    """The state a run kept at one instant: its stage, t, and the ODE2 coordinates q and rates v
+    (displacements from the reference)."""
+
+    stage: int
+    t: float
+    q: np.ndarray
+    v: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -241,7 +252,7 @@ class StagedRun:
         model, states = self.model, self.states
         sd = model.mbs.systemData
         if states is not None:
-            states.append((len(self.stages), self.t, np.array(self.q), np.array(model.coordinates()[1])))
+            states.append(StepState(len(self.stages), self.t, np.array(self.q), np.array(model.coordinates()[1])))
         crossed = crossing_test(model, waiting, self.angles)
         self.blown = False
 
@@ -251,8 +262,8 @@ class StagedRun:
                 return False
             # Exudyn calls the post-step function once at the start of a solve too: that state is
             # the one recorded above, and a second copy would shift the latch sensor's rows by one
-            if states is not None and not (states[-1][0] == len(self.stages) and states[-1][1] == sd.GetTime()):
-                states.append((len(self.stages), sd.GetTime(), qn.copy(), np.array(sd.GetODE2Coordinates_t())))
+            if states is not None and not (states[-1].stage == len(self.stages) and states[-1].t == sd.GetTime()):
+                states.append(StepState(len(self.stages), sd.GetTime(), qn.copy(), np.array(sd.GetODE2Coordinates_t())))
             return not crossed(qn)
 
         watch = StepWatch(model, self.dt, self.t_stop, self.deadline, go_on, self.on_step, restart=bool(self.stages))
@@ -279,7 +290,7 @@ class StagedRun:
         h_star, q, v = locate(model, self.angles, q_n, v_n, t_n, self.dt, self.spectral_radius, waiting)
         t_lock = t_n + h_star
         if self.states is not None:
-            self.states[-1] = (len(self.stages), t_lock, q, v)
+            self.states[-1] = StepState(len(self.stages), t_lock, q, v)
         now = [b for b in waiting if self.angles.gap(model, [b], q, v) >= -SIMULTANEOUS]
         self._close(t_lock, appended(model, data, t_lock, q, v, solved=h_star > 0))
         for b in now:
@@ -321,7 +332,7 @@ def run_stages(model: A.Model, *, dt: float | None = None, spectral_radius: floa
     """Run a scenario from its start state through every stage: deployment until a boom reaches
     its lock angle relative to the hub (located to full precision), its latch, the next stage ...,
     until ``end``.  dt, spectral_radius, end: None takes the scenario's.  states: a list that
-    receives (stage, t, q, v) of every step (and of each stage's start and located end; the
+    receives a StepState (stage, t, q, v) of every step (and of each stage's start and located end; the
     velocities before a latch's jump end a stage, those after it start the next).
     StagedRunFailure where it breaks down (``partial``: the Run so far).
 
