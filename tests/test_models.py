@@ -458,3 +458,12 @@ def test_the_plastic_impact_is_the_closed_form_of_two_masses():
     v_sparse, lost_sparse = plastic_impact(Ms, G_, v, solve=splu(Ms).solve)
     np.testing.assert_allclose(v_sparse, v_plus, rtol=1e-15)
     assert lost_sparse == pytest.approx(lost, rel=1e-15)
+
+
+def test_the_geometry_and_the_impact_load_no_exudyn():
+    """Another engine (the MuJoCo chain, the reduced levels) calls them without Exudyn."""
+    import subprocess
+    import sys
+    code = ("import sys, boomdeploy.models.geometry, boomdeploy.impact; "
+            "assert 'exudyn' not in sys.modules and 'scipy' not in sys.modules, sorted(sys.modules)")
+    subprocess.run([sys.executable, "-c", code], check=True)
