@@ -535,14 +535,14 @@ def _sweep(args) -> int:
     failures = out.with_name(out.stem + ".failures.csv")
     try:
         write_table(out, result.rows, meta, "boomdeploy sweep")
-        write_table(failures, [{k: r.get(k) for k in ("model", "k", "m_T", "m_R", "zeta", "status", "reason")}
-                               for r in result.failures], meta, "boomdeploy sweep failures")
+        write_table(failures, [{"model": r.engine.name, **r.case.as_dict(), "status": r.status.value,
+                                "reason": r.reason} for r in result.failures], meta, "boomdeploy sweep failures")
     except OSError as err:
         raise OSError(err.errno, f"{err.strerror} (every point is in the cache {args.cache}: "
                                  "the same command writes the table without computing)") from None
     repeated = f", {result.repeated} repeated" if result.repeated else ""
-    kinds = {s: sum(r["status"] == s for r in result.failures) for s in ("failed", "no-lockup")}
-    print(f"{len(result.rows)} points ({result.computed} computed, {result.cached} from the cache{repeated}), "
+    kinds = {s: sum(r.status.value == s for r in result.failures) for s in ("failed", "no-lockup")}
+    print(f"{len(result.records)} points ({result.computed} computed, {result.cached} from the cache{repeated}), "
           f"{kinds['failed']} failed, {kinds['no-lockup']} without lock-up: {out}, {failures}")
     return 0
 

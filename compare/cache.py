@@ -1,6 +1,7 @@
 """The sweep cache: one JSON file per point, checked on every read, healed where it is bad.
 
-An entry is ``{"format": 1, "sha256": ..., "row": {...}}``, the digest taken over the row's
+An entry is ``{"format": 1, "sha256": ..., "row": {...}}``, the row a sweep record's flat form
+(compare/records.py: the cache is one of the two places a record is a dict), the digest over its
 canonical JSON, written atomically (compare.files.atomic_write).  On read, an entry that does not
 parse, whose digest does not match, or whose row breaks the row schema (``check_row``) is reported
 as a CacheWarning naming its path, moved aside to ``<key>.bad`` and treated as absent, so the
@@ -22,6 +23,7 @@ from pathlib import Path
 from ..case import Case
 from ..result import Failure, Status
 from .files import atomic_write, check_folder
+from .records import EngineId, SweepRecord
 
 FORMAT = 1
 
@@ -42,7 +44,8 @@ def _digest(row: dict) -> str:
 
 
 def check_row(row, engine_key: str, case: Case) -> None:
-    """ValueError unless ``row`` is a sweep row of this engine and case with a known status."""
+    """ValueError unless ``row`` is a sweep row of this engine and case with a known status, which
+    makes a SweepRecord."""
     if not isinstance(row, dict):
         raise ValueError(f"the row is {type(row).__name__}, not an object")
     if row.get("engine_key") != engine_key:
@@ -68,6 +71,7 @@ def check_row(row, engine_key: str, case: Case) -> None:
         tau_D = row.get("tau_D")
         if isinstance(tau_D, bool) or not isinstance(tau_D, (int, float)) or not math.isfinite(tau_D):
             raise ValueError(f"a locked row needs a finite tau_D, got {tau_D!r}")
+    SweepRecord.from_row(row, EngineId(row["model"], engine_key, row.get("engine_version")))
 
 
 class _NotAnEntry(Exception):
@@ -114,11 +118,11 @@ class Cache:
     def path(self, key: str) -> Path:
         return self.folder / f"{key}.json"
 
-    def store(self, key: str, row: dict) -> None:
-        """Write one row, unless its failure is transient (it may not recur: not cached)."""
-        failure = row.get("failure")
-        if failure is not None and Failure(failure).transient:
+    def store(self, key: str, record: SweepRecord) -> None:
+        """Write one record as its row, unless its failure is transient (it may not recur: not cached)."""
+        if record.failure is not None and record.failure.transient:
             return
+        row = record.row()
         atomic_write(self.path(key), json.dumps({"format": FORMAT, "sha256": _digest(row), "row": row}))
 
     def load(self, key: str, engine_key: str, case: Case) -> dict | None:
@@ -146,6 +150,11 @@ class Cache:
         except ValueError as err:
             return self._heal(path, str(err))
         return row
+
+    def record(self, key: str, engine: EngineId, case: Case) -> SweepRecord | None:
+        """The record of ``key`` made by ``engine`` on ``case``, or None (``load``)."""
+        row = self.load(key, engine.key, case)
+        return None if row is None else SweepRecord.from_row(row, engine)
 
     def _heal(self, path: Path, why: str) -> None:
         bad = path.with_suffix(".bad")

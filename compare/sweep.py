@@ -36,12 +36,12 @@ from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass
 
 from ..case import Case, ParameterError
-from ..result import QUANTITIES
 from .cache import Cache
 from ..cost import check_allow, check_count, check_sample, check_workers
 from .engines import Engine, check_points, point_costs, safe_run
 from .progress import Progress, counting
 from .plugins import engine_version
+from .records import EngineId, SweepRecord
 
 
 @dataclass(frozen=True)
@@ -57,23 +57,23 @@ class Point:
         return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
+def record(point: Point) -> SweepRecord:
+    """The record of one point: its engine run on its case (``engines.safe_run``: a failure is a
+    record with its reason, never an exception)."""
+    return SweepRecord.of(safe_run(point.engine, point.case), EngineId.of(point.engine))
+
+
 def row(point: Point) -> dict:
-    """The flat record of one point: case, engine, result scalars with their error bars
-    (``<q>_err``, None where not estimated), the warnings' kinds, and the full summary."""
-    s = safe_run(point.engine, point.case).summary()
-    errors = s["errors"] or {}
-    flat = {f"{q}_err": errors.get(q) for q in QUANTITIES}
-    kinds = ";".join(sorted({w["kind"] for w in s["warnings"]}))
-    return {**point.case.as_dict(), "model": point.engine.name, "engine_version": engine_version(point.engine),
-            "engine_key": point.engine.key,
-            **{k: v for k, v in s.items() if k not in ("case", "model")}, **flat, "warning_kinds": kinds}
+    """The flat row of one point (``SweepRecord.row``): case, engine, result scalars with their
+    error bars (``<q>_err``, None where not estimated), the warnings' kinds, and the full summary."""
+    return record(point).row()
 
 
-def _run_chunk(items: list[tuple[str, Point]], cache: Cache | None = None) -> list[tuple[str, dict]]:
-    """Rows of the points; each one stored in ``cache`` (if given) as soon as it is computed."""
+def _run_chunk(items: list[tuple[str, Point]], cache: Cache | None = None) -> list[tuple[str, SweepRecord]]:
+    """Records of the points; each one stored in ``cache`` (if given) as soon as it is computed."""
     out = []
     for key, p in items:
-        r = row(p)
+        r = record(p)
         if cache is not None:
             cache.store(key, r)
         out.append((key, r))
@@ -236,7 +236,7 @@ def _worker_wait(seconds) -> float:
 
 
 def _on_dask(address: str, chunks, cache: Cache | None, record, worker_wait: float) -> None:
-    """The chunks on a Dask scheduler, each chunk's rows stored (its workers may not see the cache)
+    """The chunks on a Dask scheduler, each chunk's records stored (its workers may not see the cache)
     and recorded as it arrives.  A scheduler that cannot be reached, or stops answering, within
     dask's connect time-out (``distributed.comm.timeouts.connect``, 30 s by default) or that goes
     away is an OSError; one with no worker for ``worker_wait`` seconds (warned at once) a TimeoutError."""
@@ -297,19 +297,24 @@ def _on_dask(address: str, chunks, cache: Cache | None, record, worker_wait: flo
 
 @dataclass(frozen=True)
 class SweepResult:
-    rows: list[dict]        # in the order of the points
-    computed: int           # how many distinct points were computed
-    cached: int = 0         # how many distinct points were read from the cache
+    records: list[SweepRecord]      # in the order of the points
+    computed: int                   # how many distinct points were computed
+    cached: int = 0                 # how many distinct points were read from the cache
+
+    @property
+    def rows(self) -> list[dict]:
+        """The records as flat rows (``SweepRecord.row``), for a CSV table or a JSON file."""
+        return [r.row() for r in self.records]
 
     @property
     def repeated(self) -> int:
-        """Rows that repeat a point given earlier in the same sweep (not computed twice)."""
-        return len(self.rows) - self.computed - self.cached
+        """Records that repeat a point given earlier in the same sweep (not computed twice)."""
+        return len(self.records) - self.computed - self.cached
 
     @property
-    def failures(self) -> list[dict]:
+    def failures(self) -> list[SweepRecord]:
         """Points that did not lock up (failed or no-lockup), with their reasons."""
-        return [r for r in self.rows if r["status"] != "locked"]
+        return [r for r in self.records if not r.locked]
 
     def to_frame(self):
         """The rows as a pandas DataFrame (the ``frames`` extra)."""
@@ -346,10 +351,11 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
         check_scheduler("scheduler", scheduler)
         worker_wait = _worker_wait(worker_wait)
     cache = Cache.open(cache_dir) if cache_dir is not None else None
-    done: dict[str, dict] = {}
+    done: dict[str, SweepRecord] = {}
     if cache is not None and not refresh:
+        ids = {id(e): EngineId.of(e) for e in engines}      # a version each: derived once an engine
         for key, p in unique.items():
-            r = cache.load(key, p.engine.key, p.case)
+            r = cache.record(key, ids[id(p.engine)], p.case)
             if r is not None:
                 done[key] = r
     cached = len(done)
@@ -386,4 +392,4 @@ def sweep(engines: list[Engine], cases: list[Case], *, cache_dir: str | os.PathL
             with owned_pool(min(workers, len(chunks))) as own:   # Ctrl-C, a broken worker: ends now
                 for fut in as_completed([own.submit(_run_chunk, c, cache) for c in chunks]):
                     record(fut.result())
-    return SweepResult(rows=[done[key] for key in keys], computed=len(todo), cached=cached)
+    return SweepResult(records=[done[key] for key in keys], computed=len(todo), cached=cached)

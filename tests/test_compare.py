@@ -8,7 +8,10 @@ import pytest
 
 from boomdeploy import Case, Deployment, Histories, ParameterError, Status
 from boomdeploy.compare import Adapter, compare_case, get_engine, pair_errors, resample, sweep, write_table
-from boomdeploy.compare.sweep import Point
+from boomdeploy.compare.cache import Cache, CacheWarning
+from boomdeploy.compare.records import EngineId, SweepRecord
+from boomdeploy.compare.sweep import Point, record, row
+from boomdeploy.result import Failure
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -124,15 +127,17 @@ def _umask():
 def test_failures_are_recorded_and_the_sweep_goes_on():
     res = sweep([Adapter("toy", broken, "1"), get_engine("f1")], [Case(k) for k in (0.2, 0.7, 1.0)],
                 workers=1, progress=False)
-    assert len(res.rows) == 6
-    fails = {(r["model"], r["k"]): r["reason"] for r in res.failures}
+    assert len(res.records) == len(res.rows) == 6
+    fails = {(r.engine.name, r.case.k): r.reason for r in res.failures}
     assert fails[("toy", 0.7)] == "engine 'toy' raised RuntimeError: the toy code diverged"
     assert "blow-up" in fails[("f1", 1.0)]
-    assert all(r["status"] == "locked" for r in res.rows if r["model"] == "toy" and r["k"] == 0.2)
+    assert {r.engine.name: r.failure for r in res.failures} == {"toy": Failure.EXCEPTION, "f1": Failure.BLOW_UP}
+    assert all(r.status is Status.LOCKED for r in res.records if r.engine.name == "toy" and r.case.k == 0.2)
 
 
 def sweep_numbers(res):
-    return [(r["model"], r["k"], r["status"], r["tau_D"], r["w_lock"]) for r in res.rows]
+    return [(r.engine.name, r.case.k, r.status, *(None if math.isnan(x) else x for x in (r.tau_D, r.w_lock)))
+            for r in res.records]
 
 
 def test_pool_gives_the_serial_numbers():
@@ -170,3 +175,72 @@ def test_point_keys_are_stable_and_distinct():
     a = Point(get_engine("f4"), Case(1.0))
     assert a.key == Point(get_engine("f4"), Case(1.0)).key
     assert a.key != Point(get_engine("f4"), Case(1.0, zeta=0.01)).key != Point(get_engine("f3"), Case(1.0)).key
+
+
+# ------------------------------------------------------------------------------ typed sweep records
+
+RECORDED = {"f4, post-lock": (get_engine("f4", post_lock_periods=1), Case(0.3)),
+            "ritz": (get_engine("ritz:modes=2"), Case(0.5, zeta=0.02)),
+            "f1 blow-up": (get_engine("f1"), Case(1.0)),
+            "toy exception": (Adapter("toy", broken, "1"), Case(0.7))}
+
+
+@pytest.mark.parametrize("name", RECORDED)
+def test_a_record_is_its_row_and_back(name):
+    """The row of a record makes the same record and the same row again (the cache and the CSV
+    read and write rows: nothing is lost between them and the records), and the record's fields
+    are the engine's answers, typed."""
+    engine, case = RECORDED[name]
+    rec = record(Point(engine, case))
+    r = rec.row()
+    assert r == row(Point(engine, case)) or rec.failure is Failure.EXCEPTION    # an exception has no stable text
+    again = SweepRecord.from_row(r, rec.engine)
+    assert again.row() == r and again == rec
+    assert list(r)[:8] == ["k", "m_T", "m_R", "zeta", "model", "engine_version", "engine_key", "status"]
+    assert list(r)[-2:] == ["M_R_peak_err", "warning_kinds"]
+    assert rec.case == case and rec.engine.name == engine.name and rec.engine.key == engine.key
+    d = engine(case) if rec.failure is not Failure.EXCEPTION else None
+    if d is not None and rec.locked:
+        assert (rec.tau_D, rec.w_lock) == (d.tau_D, d.w_lock) and rec.concerns == {w.kind for w in d.warnings}
+    else:
+        assert math.isnan(rec.value("tau_D")) and rec.status is Status.FAILED and rec.failure is not None
+
+
+def stepped(case: Case, steps: int = 1) -> Deployment:
+    return exact_rigid(case)
+
+
+def test_a_record_carries_its_engines_options():
+    """An Exudyn record's discretisation is read from its engine's options (no key parsing)."""
+    ex = get_engine("exudyn:n_el=4:dtau=2e-3")
+    assert EngineId.of(ex).options["n_el"] == 4 and EngineId.of(ex).options["dtau"] == 2e-3
+    assert EngineId.of(Adapter("toy", stepped, "1", options={"steps": 3})).options == {"steps": 3,
+                                                                                       "post_lock_periods": None}
+    assert EngineId.of(get_engine("ritz:modes=4")).options["modes"] == 4
+
+
+def test_the_cache_stores_records_as_rows_and_heals_a_row_that_makes_none(tmp_path):
+    engine, case = RECORDED["f4, post-lock"]
+    rec = record(Point(engine, case))
+    cache = Cache.open(tmp_path)
+    cache.store("a", rec)
+    assert cache.load("a", engine.key, case) == rec.row() and cache.record("a", rec.engine, case) == rec
+    import json
+
+    entry = json.loads(cache.path("a").read_text())
+    assert entry["format"] == 1 and entry["row"] == rec.row()
+    for why, bad in {"is not a valid Concern": {**rec.row(), "warnings": [{"kind": "no such concern"}]},
+                     "makes no sweep record": {k: v for k, v in rec.row().items() if k != "info"}}.items():
+        cache.path("b").write_text(json.dumps({"format": 1, "sha256": _sha(bad), "row": bad}))
+        with pytest.warns(CacheWarning, match=why):
+            assert cache.record("b", rec.engine, case) is None
+    failed = record(Point(*RECORDED["toy exception"]))
+    cache.store("c", failed)                                  # transient: not cached
+    assert not cache.path("c").exists() and failed.failure.transient
+
+
+def _sha(row):
+    import hashlib
+    import json
+
+    return hashlib.sha256(json.dumps(row, sort_keys=True).encode()).hexdigest()
