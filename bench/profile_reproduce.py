@@ -36,7 +36,7 @@ def main():
     R = importlib.import_module("boomdeploy.compare.reproduce")
     S = importlib.import_module("boomdeploy.compare.sweep")
 
-    row0 = S.row
+    row0 = S.record
 
     def row(point):                      # in the worker: the point's CPU, appended to a per-pid log
         t = time.process_time()
@@ -51,9 +51,9 @@ def main():
             f.write(json.dumps({"what": what, "cpu": dt, "t": time.time()}) + "\n")
         return r
 
-    S.row = row
+    S.record = row
     stages = []
-    Progress = R.Progress
+    Progress = R.stages.Progress
 
     def usage():
         s, c = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -64,7 +64,7 @@ def main():
             stages.append((name, usage()))
             super().stage(name, open_ended)
 
-    R.Progress = Profiled
+    R.stages.Progress = Profiled
     t0 = usage()
     R.reproduce(out, R.QUICK if a.quick else R.FULL, workers=a.workers, progress=False)
     stages.append(("end", usage()))

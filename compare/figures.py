@@ -17,7 +17,6 @@ import matplotlib
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
 
 from ..reduced.levels import REGISTRY
 
@@ -134,15 +133,14 @@ def fig4(tau, thetas: dict, tau_D: dict):
 
 
 def curves_vs_k(title, ylabel, k, curves: dict, band=None, logy=False, hline=None, ylim=None, points=None):
-    """One quantity against k for several models; band = (k, lo, hi, mid) for the Exudyn spread;
-    points = (k, y, yerr) for the reference table's answers with their error bars."""
+    """One quantity against k for several models; band: the Exudyn spread (reproduce's Band: k, lo,
+    hi and the finest's values); points = (k, y, yerr): the reference table's answers with their error bars."""
     with matplotlib.rc_context(STYLE):
         fig, ax = _fig(title)
         if band is not None:
-            kb, lo, hi, mid = band
-            ax.fill_between(kb, lo, hi, color="0.75", alpha=0.7, lw=0,
+            ax.fill_between(band.k, band.lo, band.hi, color="0.75", alpha=0.7, lw=0,
                             label="exact (Exudyn): spread over discretisations")
-            ax.plot(kb, mid, color=COLORS["exudyn"], label=LABELS["exudyn"] + ", finest")
+            ax.plot(band.k, band.finest, color=COLORS["exudyn"], label=LABELS["exudyn"] + ", finest")
         for name, y in curves.items():
             ax.plot(k, y, color=COLORS.get(name), label=LABELS.get(name, name),
                     ls="--" if name in DASHED else "-")

@@ -145,7 +145,8 @@ def test_the_ticker_redraws_a_terminal_line_while_no_point_comes():
 import csv  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from boomdeploy.compare.claims import Cause, Claim, Fault, Verdict, _row  # noqa: E402
+from boomdeploy.compare.claims import Cause, Claim, Fault, Verdict  # noqa: E402
+from boomdeploy.compare.reproduce.verdict import ClaimCheck, Finding  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -176,13 +177,17 @@ def test_a_claims_cause_is_asked_only_when_it_does_not_agree():
         asked.append(1)
         return Cause(Fault.MEMO, "f2 levels off at 3.82", "E3")
 
-    assert _row("C0", "x", "m", {"a": 1.0}, Verdict.AGREES, "r", cause=why).cause is None and not asked
-    c = _row("C0", "x", "m", {"a": 1.0}, Verdict.DISAGREES, "r", cause=why)
-    assert asked and str(c.cause) == "the memo is wrong (errata E3): f2 levels off at 3.82"
+    def judged(verdict):
+        return ClaimCheck("C0", "x", "m", "r", lambda evidence: Finding({"a": 1.0}, verdict, why))(None)
+
+    assert judged(Verdict.AGREES).cause is None and not asked
+    c = judged(Verdict.DISAGREES)
+    assert asked and str(c.cause) == "the memo is wrong (errata E3): f2 levels off at 3.82" and c.ours == "a: 1"
 
 
 def test_every_erratum_a_cause_cites_is_in_errata_md():
-    cited = set(re.findall(r'"(E\d+)"\)', (ROOT / "compare" / "claims.py").read_text()))
+    claims = (ROOT / "compare" / "reproduce").glob("claims*.py")
+    cited = {e for f in claims for e in re.findall(r'"(E\d+)"\)', f.read_text())}
     listed = set(re.findall(r"^### (E\d+)\.", (ROOT / "docs" / "errata.md").read_text(), re.M))
     assert cited and cited <= listed
 

@@ -7,7 +7,7 @@ import pytest
 
 from boomdeploy import Case
 from boomdeploy.cli import main
-from boomdeploy.compare.reproduce import QUICK
+from boomdeploy.compare.reproduce import QUICK, STAGES
 from boomdeploy.reduced import closed_form as cf
 from boomdeploy.reduced import deploy
 
@@ -81,10 +81,14 @@ def test_rerun_reads_the_cache(out, capsys):
     assert time.perf_counter() - t < 60
     # the progress display, not on a terminal here: one plain line per stage, every sweep point cached
     lines = capsys.readouterr().err.splitlines()
-    assert [line[:6] for line in lines] == [f"[{i}/10]"[:6] for i in range(1, 11)] and "\r" not in "".join(lines)
+    n = len(STAGES)
+    assert [line.split("]")[0] + "]" for line in lines] == [f"[{i}/{n}]" for i in range(1, n + 1)]
+    assert "\r" not in "".join(lines)
+    assert [line.split("] ")[1].split(":")[0] for line in lines] == [s.title.split(":")[0] for s in STAGES]
     # the same data: no figure drawn again
     assert {name: (out / f"{name}.png").stat().st_mtime_ns for name in FIGURES} == made
-    runs = re.search(r"figs 5-6.*: (\d+) runs \((\d+) cached\)", lines[1])
+    figs56 = next(i for i, s in enumerate(STAGES) if s.title.startswith("figs 5-6"))
+    runs = re.search(r"figs 5-6.*: (\d+) runs \((\d+) cached\)", lines[figs56])
     assert runs and runs[1] == runs[2] == str(len(QUICK.k_grid) * (5 + len(QUICK.exudyn)))
     row = rows(out / "threshold_map.csv")[0]
     assert not math.isnan(float(row["k_star_f4_deflection"])) and not math.isnan(float(row["k_star_f4_deploy_time"]))
@@ -114,6 +118,8 @@ def test_unchanged_rerun_checks_hashes_only(out, capsys):
 
 def test_threshold_criteria_follow_their_definitions(out):
     """At each k* the engine is past the threshold just above it and not just below it."""
+    from boomdeploy.compare.engines import ReducedEngine
+    from boomdeploy.compare.records import EngineId, SweepRecord
     from boomdeploy.compare.reproduce import QUICK, beyond
 
     for r in rows(out / "threshold_map.csv"):
@@ -122,8 +128,8 @@ def test_threshold_criteria_follow_their_definitions(out):
         ratio = (QUICK.map_scan[1] / QUICK.map_scan[0]) ** (0.5 ** (QUICK.map_bisections + 1))  # k*: the bracket's mid
         above, below = deploy(Case(k * ratio, **case), "f4"), deploy(Case(k / ratio, **case), "f4")
         tau_Dr = float(r["tau_Dr"])
-        as_row = lambda d: {"status": d.status.value, "w_lock": d.w_lock, "tau_D": d.tau_D, "info": d.info}  # noqa: E731
-        assert beyond("deflection", as_row(above), tau_Dr) and not beyond("deflection", as_row(below), tau_Dr)
+        as_record = lambda d: SweepRecord.of(d, EngineId.of(ReducedEngine("f4")))  # noqa: E731
+        assert beyond("deflection", as_record(above), tau_Dr) and not beyond("deflection", as_record(below), tau_Dr)
 
 
 def test_post_lock_runs_give_the_deployments_of_figs_5_6(out):
