@@ -536,12 +536,12 @@ def _sweep(args) -> int:
     try:
         write_table(out, result.rows, meta, "boomdeploy sweep")
         write_table(failures, [{"model": r.engine.name, **r.case.as_dict(), "status": r.status.value,
-                                "reason": r.reason} for r in result.failures], meta, "boomdeploy sweep failures")
+                                "reason": r.reason} for r in result.failed], meta, "boomdeploy sweep failures")
     except OSError as err:
         raise OSError(err.errno, f"{err.strerror} (every point is in the cache {args.cache}: "
                                  "the same command writes the table without computing)") from None
     repeated = f", {result.repeated} repeated" if result.repeated else ""
-    kinds = {s: sum(r.status.value == s for r in result.failures) for s in ("failed", "no-lockup")}
+    kinds = {s: sum(r.status.value == s for r in result.failed) for s in ("failed", "no-lockup")}
     print(f"{len(result.records)} points ({result.computed} computed, {result.cached} from the cache{repeated}), "
           f"{kinds['failed']} failed, {kinds['no-lockup']} without lock-up: {out}, {failures}")
     return 0

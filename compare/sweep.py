@@ -312,9 +312,14 @@ class SweepResult:
         return len(self.records) - self.computed - self.cached
 
     @property
-    def failures(self) -> list[SweepRecord]:
+    def failed(self) -> list[SweepRecord]:
         """Points that did not lock up (failed or no-lockup), with their reasons."""
         return [r for r in self.records if not r.locked]
+
+    @property
+    def failures(self) -> list[dict]:
+        """``failed`` as flat rows."""
+        return [r.row() for r in self.failed]  # deprecated alias, issue 23
 
     def to_frame(self):
         """The rows as a pandas DataFrame (the ``frames`` extra)."""

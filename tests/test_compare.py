@@ -128,10 +128,11 @@ def test_failures_are_recorded_and_the_sweep_goes_on():
     res = sweep([Adapter("toy", broken, "1"), get_engine("f1")], [Case(k) for k in (0.2, 0.7, 1.0)],
                 workers=1, progress=False)
     assert len(res.records) == len(res.rows) == 6
-    fails = {(r.engine.name, r.case.k): r.reason for r in res.failures}
+    fails = {(r.engine.name, r.case.k): r.reason for r in res.failed}
+    assert res.failures == [r.row() for r in res.failed]
     assert fails[("toy", 0.7)] == "engine 'toy' raised RuntimeError: the toy code diverged"
     assert "blow-up" in fails[("f1", 1.0)]
-    assert {r.engine.name: r.failure for r in res.failures} == {"toy": Failure.EXCEPTION, "f1": Failure.BLOW_UP}
+    assert {r.engine.name: r.failure for r in res.failed} == {"toy": Failure.EXCEPTION, "f1": Failure.BLOW_UP}
     assert all(r.status is Status.LOCKED for r in res.records if r.engine.name == "toy" and r.case.k == 0.2)
 
 
