@@ -1,5 +1,8 @@
 """Sweeps: many (engine, case) points, cached on disk, on a process pool or a Dask cluster.
 
+A sweep returns one typed record per point (``SweepResult.records``, compare/records.py); the
+flat rows (``SweepResult.rows``) are for the CSV tables and the cache's entries.
+
 Each finished point is written at once to the cache (compare.cache: one checked JSON file per
 point, atomic), by the process that computed it, keyed by the engine's key (name, options,
 version and source hash) and the case, so an interrupted sweep resumes without recomputing and
