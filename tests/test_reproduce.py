@@ -160,3 +160,32 @@ def test_guided_threshold_scan_finds_the_full_scans_k_star(tmp_path):
     assert guided == whole
     runs = {name: len(list((tmp_path / name / "cache").glob("*.json"))) for name in ("full", "narrow")}
     assert runs["narrow"] < runs["full"]
+
+
+@pytest.mark.slow
+def test_a_new_stage_is_one_entry_in_STAGES(out, tmp_path, monkeypatch, capsys):
+    """A figure added as one Stage record is computed, counted in the progress display, drawn and
+    linked from the index, with no other edit (a copy of the session's run: its cache is warm)."""
+    import shutil
+    from functools import partial
+
+    import numpy as np
+
+    from boomdeploy.compare import figures, manifest
+    from boomdeploy.compare.reproduce import Stage, reproduce, stages
+
+    def toy(run, found):
+        tau = np.linspace(0, 2, 50)
+        run.save(partial(figures.fig4, tau, {"k = 1": tau}, {"k = 1": 1.5}), "toy_figure", "A toy figure")
+
+    copy = tmp_path / "out"
+    shutil.copytree(out, copy)
+    (copy / manifest.NAME).unlink(missing_ok=True)
+    added = (*STAGES[:-1], Stage("toy: one more figure", toy), STAGES[-1])
+    monkeypatch.setattr(stages, "STAGES", added)
+    reproduce(copy, QUICK, workers=1, progress=True)
+    lines = capsys.readouterr().err.splitlines()
+    n = len(added)
+    assert [line.split("]")[0] + "]" for line in lines] == [f"[{i}/{n}]" for i in range(1, n + 1)]
+    assert lines[-2].startswith(f"[{n - 1}/{n}] toy: one more figure")
+    assert (copy / "toy_figure.png").stat().st_size > 1000 and "](toy_figure.png)" in (copy / "index.md").read_text()
