@@ -4,8 +4,8 @@ A sweep hands its callers records, never dicts: the engine that ran (``EngineId`
 key, version, options), the case, the scalar answers with their error bars, the status, the
 failure and the warnings.  The flat row dict (``SweepRecord.row``, ``SweepRecord.from_row``) exists
 only at the two boundaries, the cache's JSON entries (compare/cache.py) and the CSV tables (the
-CLI's ``sweep``); the row is written in the same keys and order as before the records, so those
-files keep their bytes.
+CLI's ``sweep``): the engine's summary flattened, case first, the error bars and the warnings'
+kinds last, in a fixed order that the entries' bytes and the tables' columns follow.
 """
 from __future__ import annotations
 
@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 from ..case import Case
 from ..result import QUANTITIES, Caveat, Concern, Deployment, Errors, Failure, Status
+from .plugins import engine_version
 
 _PLAIN = (bool, int, float, str, type(None))
 
@@ -42,8 +43,6 @@ class EngineId:
 
     @classmethod
     def of(cls, engine) -> "EngineId":
-        from .plugins import engine_version
-
         return cls(engine.name, engine.key, engine_version(engine), options_of(engine))
 
 
