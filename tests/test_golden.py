@@ -12,6 +12,7 @@ import contextlib
 import io
 import re
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -42,19 +43,27 @@ COMMANDS: dict[str, list[str]] = {
     **{f"simulate_{p.stem}": ["simulate", str(p), "--json"] for p in sorted(EXAMPLES.glob("*.toml"))},
     **{f"simulate_table_{stem}": ["simulate", str(EXAMPLES / f"{stem}.toml")]
        for stem in ("unequal_booms", "constant_torque", "spin_up")},
+    # sweeps: what they print and the tables they write ({out}: a fresh folder), failures included
+    "sweep_levels": ["sweep", "--models", "f1,f4,linear", "--logspace", "0.1", "30", "6", "--m-T=0.5",
+                     "--out", "{out}/s.csv", "--cache", "{out}/cache", "-q"],
+    "sweep_m_R": ["sweep", "--models", "f4", "--param", "m_R", "--values", "0.5,inf,2", "--k=3",
+                  "--out", "{out}/m.csv", "--cache", "{out}/cache", "-q"],
 }
 _SLOW = {"simulate_four_booms", "compare_k5_json"}
 
 
 def output(argv: list[str]) -> str:
-    """What ``boomdeploy argv`` prints (stdout, then the exit status), the source hash masked."""
+    """What ``boomdeploy argv`` prints (stdout, then the exit status, then the .csv files it
+    wrote into ``{out}``), the source hash masked."""
     out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        code = main(argv)
-    text = out.getvalue().replace(source_hash(), "<source>")
+    with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(out):
+        code = main([a.replace("{out}", tmp) for a in argv])
+        print(f"exit {code}")
+        for f in sorted(Path(tmp).glob("*.csv")):
+            print(f"--- {f.name}\n{f.read_text()}", end="")
+    text = out.getvalue().replace(source_hash(), "<source>").replace(tmp, "<out>")
     text = re.sub(re.escape(str(EXAMPLES)), "<examples>", text)
-    text = re.sub(r'("wall_time(_total)?_s": )[0-9.e+-]+', r"\1<seconds>", text)  # the clock, not the physics
-    return f"{text}exit {code}\n"
+    return re.sub(r'("wall_time(_total)?_s": )[0-9.e+-]+', r"\1<seconds>", text)  # the clock, not the physics
 
 
 @pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in _SLOW else n
@@ -64,8 +73,10 @@ def test_output_is_what_was_recorded(name):
     assert output(COMMANDS[name]) == recorded, f"boomdeploy {' '.join(COMMANDS[name])}"
 
 
-if __name__ == "__main__":
+if __name__ == "__main__":     # python tests/test_golden.py [NAME_PREFIX]
     GOLDEN.mkdir(exist_ok=True)
     for name, argv in COMMANDS.items():
+        if len(sys.argv) > 1 and not name.startswith(sys.argv[1]):
+            continue
         (GOLDEN / f"{name}.txt").write_text(output(argv))
         print(name, file=sys.stderr)

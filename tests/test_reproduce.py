@@ -7,7 +7,7 @@ import pytest
 
 from boomdeploy import Case
 from boomdeploy.cli import main
-from boomdeploy.compare.reproduce import QUICK
+from boomdeploy.compare.reproduce import QUICK, STAGES
 from boomdeploy.reduced import closed_form as cf
 from boomdeploy.reduced import deploy
 
@@ -81,10 +81,14 @@ def test_rerun_reads_the_cache(out, capsys):
     assert time.perf_counter() - t < 60
     # the progress display, not on a terminal here: one plain line per stage, every sweep point cached
     lines = capsys.readouterr().err.splitlines()
-    assert [line[:6] for line in lines] == [f"[{i}/10]"[:6] for i in range(1, 11)] and "\r" not in "".join(lines)
+    n = len(STAGES)
+    assert [line.split("]")[0] + "]" for line in lines] == [f"[{i}/{n}]" for i in range(1, n + 1)]
+    assert "\r" not in "".join(lines)
+    assert [line.split("] ")[1].split(":")[0] for line in lines] == [s.title.split(":")[0] for s in STAGES]
     # the same data: no figure drawn again
     assert {name: (out / f"{name}.png").stat().st_mtime_ns for name in FIGURES} == made
-    runs = re.search(r"figs 5-6.*: (\d+) runs \((\d+) cached\)", lines[1])
+    figs56 = next(i for i, s in enumerate(STAGES) if s.title.startswith("figs 5-6"))
+    runs = re.search(r"figs 5-6.*: (\d+) runs \((\d+) cached\)", lines[figs56])
     assert runs and runs[1] == runs[2] == str(len(QUICK.k_grid) * (5 + len(QUICK.exudyn)))
     row = rows(out / "threshold_map.csv")[0]
     assert not math.isnan(float(row["k_star_f4_deflection"])) and not math.isnan(float(row["k_star_f4_deploy_time"]))
@@ -114,6 +118,8 @@ def test_unchanged_rerun_checks_hashes_only(out, capsys):
 
 def test_threshold_criteria_follow_their_definitions(out):
     """At each k* the engine is past the threshold just above it and not just below it."""
+    from boomdeploy.compare.engines import ReducedEngine
+    from boomdeploy.compare.records import EngineId, SweepRecord
     from boomdeploy.compare.reproduce import QUICK, beyond
 
     for r in rows(out / "threshold_map.csv"):
@@ -122,8 +128,8 @@ def test_threshold_criteria_follow_their_definitions(out):
         ratio = (QUICK.map_scan[1] / QUICK.map_scan[0]) ** (0.5 ** (QUICK.map_bisections + 1))  # k*: the bracket's mid
         above, below = deploy(Case(k * ratio, **case), "f4"), deploy(Case(k / ratio, **case), "f4")
         tau_Dr = float(r["tau_Dr"])
-        as_row = lambda d: {"status": d.status.value, "w_lock": d.w_lock, "tau_D": d.tau_D, "info": d.info}  # noqa: E731
-        assert beyond("deflection", as_row(above), tau_Dr) and not beyond("deflection", as_row(below), tau_Dr)
+        as_record = lambda d: SweepRecord.of(d, EngineId.of(ReducedEngine("f4")))  # noqa: E731
+        assert beyond("deflection", as_record(above), tau_Dr) and not beyond("deflection", as_record(below), tau_Dr)
 
 
 def test_post_lock_runs_give_the_deployments_of_figs_5_6(out):
@@ -154,3 +160,32 @@ def test_guided_threshold_scan_finds_the_full_scans_k_star(tmp_path):
     assert guided == whole
     runs = {name: len(list((tmp_path / name / "cache").glob("*.json"))) for name in ("full", "narrow")}
     assert runs["narrow"] < runs["full"]
+
+
+@pytest.mark.slow
+def test_a_new_stage_is_one_entry_in_STAGES(out, tmp_path, monkeypatch, capsys):
+    """A figure added as one Stage record is computed, counted in the progress display, drawn and
+    linked from the index, with no other edit (a copy of the session's run: its cache is warm)."""
+    import shutil
+    from functools import partial
+
+    import numpy as np
+
+    from boomdeploy.compare import figures, manifest
+    from boomdeploy.compare.reproduce import Stage, reproduce, stages
+
+    def toy(run, found):
+        tau = np.linspace(0, 2, 50)
+        run.save(partial(figures.fig4, tau, {"k = 1": tau}, {"k = 1": 1.5}), "toy_figure", "A toy figure")
+
+    copy = tmp_path / "out"
+    shutil.copytree(out, copy)
+    (copy / manifest.NAME).unlink(missing_ok=True)
+    added = (*STAGES[:-1], Stage("toy: one more figure", toy), STAGES[-1])
+    monkeypatch.setattr(stages, "STAGES", added)
+    reproduce(copy, QUICK, workers=1, progress=True)
+    lines = capsys.readouterr().err.splitlines()
+    n = len(added)
+    assert [line.split("]")[0] + "]" for line in lines] == [f"[{i}/{n}]" for i in range(1, n + 1)]
+    assert lines[-2].startswith(f"[{n - 1}/{n}] toy: one more figure")
+    assert (copy / "toy_figure.png").stat().st_size > 1000 and "](toy_figure.png)" in (copy / "index.md").read_text()
