@@ -23,6 +23,7 @@ from scipy.linalg import eigh
 from scipy.optimize import minimize_scalar
 
 from ..case import Case
+from ..impact import plastic_impact
 from ..result import Deployment, Failure, PostLock, RunFailure, Status, check_periods
 from . import ritz_equations as R
 from .integrate import NO_LOCKUP, dense, deploy_compiled
@@ -105,16 +106,12 @@ def latch(case: Case, b: R.Basis, y: np.ndarray) -> tuple[np.ndarray, float]:
     nd = b.n_modes + 2
     M = R.mass_matrix(y, R.pack(case, b))
     free = [i for i in range(nd) if not (i == 1 and case.fixed_hub)]   # a fixed hub: no v
-    Mf = M[np.ix_(free, free)]
-    xd = y[nd:][free]
     G = np.zeros((1, len(free)))
-    G[0, 0] = 1.0
-    MiGt = np.linalg.solve(Mf, G.T)
-    dv = MiGt @ np.linalg.solve(G @ MiGt, G @ xd)
+    G[0, 0] = 1.0                                     # the latch stops theta, the first coordinate
     out = y.copy()
-    out[nd + np.array(free)] = xd - dv
+    out[nd + np.array(free)], lost = plastic_impact(M[np.ix_(free, free)], G, y[nd:][free])
     out[nd] = 0.0                                     # exactly, not to round-off
-    return out, 0.5 * float(dv @ Mf @ dv)
+    return out, lost
 
 
 def locked_frequency(case: Case, b: R.Basis) -> float:

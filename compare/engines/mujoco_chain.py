@@ -49,6 +49,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...case import Case
+from ...impact import plastic_impact
 from ...result import Failure, Histories, PostLock, RunFailure
 
 POST_LOCK_STABILITY = 0.1   # post-lock-up step: dt omega_max at most this, or the deployment's dt where larger;
@@ -324,13 +325,9 @@ def latch(ch: Chain, S: States, lock: np.ndarray) -> tuple[np.ndarray, float]:
     """Perfectly plastic rigid latch at state ``lock``: (velocities after it, kinetic energy lost)."""
     S.set(lock)
     v = lock[S.qvel]
-    M = ch.mass_matrix()
-    e = np.zeros(len(v))
-    e[ch.dof_index("theta")] = 1.0
-    Mie = np.linalg.solve(M, e)
-    v_plus = v - Mie * (e @ v) / (e @ Mie)
-    dv = v - v_plus
-    return v_plus, 0.5 * float(dv @ M @ dv)
+    e = np.zeros((1, len(v)))
+    e[0, ch.dof_index("theta")] = 1.0                 # the latch stops the root hinge
+    return plastic_impact(ch.mass_matrix(), e, v)
 
 
 def root_moment(ch: Chain, qpos: np.ndarray) -> np.ndarray:
