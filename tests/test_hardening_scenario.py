@@ -175,7 +175,7 @@ HARNESS = '''
 import os, sys, time
 from boomdeploy import scenario as S, cli
 
-ORDER = ("histories", "check_verlet_step", "linearized", "_solve", "_set_pendulum_start_acceleration", "start_pose", "__post_init__")
+ORDER = ("histories", "check_verlet_step", "linearized", "_solve", "set_pendulum_start_acceleration", "start_pose", "__post_init__")
 
 
 def phase():
@@ -201,7 +201,7 @@ sys.exit(cli.main(sys.argv[1:]))
 # (phase, scenario): the law (or hub motion) calls slow(t), which sleeps in that phase only
 PHASES = [
     ("linearized", toml(law="0.1 + slow(t)")),                                   # the first mass matrix
-    ("_set_pendulum_start_acceleration", toml(law="0.1 + slow(t)")),             # its U^T F in Python
+    ("set_pendulum_start_acceleration", toml(law="0.1 + slow(t)")),             # its U^T F in Python
     ("_solve", toml(law="0.1 + slow(t)")),                                       # Newton's law calls
     ("histories", toml(law="0.1 + slow(t)")),                                    # the outputs' mass matrix
     ("check_verlet_step", toml(law="0.1 + slow(t)", end=0.01, solver='method = "verlet"').replace(
