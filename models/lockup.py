@@ -25,7 +25,7 @@ from . import geometry as G
 from . import latches as LK
 from .solver import linearized, mass_matrix, settings, solve
 
-_LOCK_RESOLUTION = 1e-6 # theta' at a crossing below which Newton's tolerance decides its time
+LOCK_RESOLUTION = 1e-6  # theta' at a crossing below which Newton's tolerance decides its time
 
 SIMULTANEOUS = 1e-9
 """rad: booms this close to their lock angle when the first one locks latch at the same instant

@@ -19,7 +19,7 @@ from ..case import ParameterError
 from ..result import Failure, LockUp, RunFailure, check_lock_rate
 
 from . import assembly as A
-from .lockup import _LOCK_RESOLUTION, SIMULTANEOUS, RootAngles, crossing_test, latch, locate, state
+from .lockup import LOCK_RESOLUTION, SIMULTANEOUS, RootAngles, crossing_test, latch, locate, state
 from .solver import StepWatch, check_verlet_step, mass_matrix, settings, time_word, user_step
 from .start import set_pendulum_start_acceleration, start_state
 
@@ -310,7 +310,7 @@ class StagedRun:
                                    w=self.model.tip_deflection(b, q, theta)))
         self.info.setdefault("lockup_residual", self.angles.at(b, theta) - b.boom.lock_angle)
         self.info.setdefault("lockup_last_step", h_star)
-        check_lock_rate(theta_dot, _LOCK_RESOLUTION, f"boom {b.index}'s lock angle {b.boom.lock_angle:.6g}")
+        check_lock_rate(theta_dot, LOCK_RESOLUTION, f"boom {b.index}'s lock angle {b.boom.lock_angle:.6g}")
 
     def _latch(self, now: list, t_lock: float, q, v) -> None:
         """Latch the booms ``now`` at the located state (q, v): the next stage starts there, with

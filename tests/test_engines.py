@@ -5,7 +5,6 @@ safe_run, the schema check and the cost guard; the engine modules import no priv
 each other and form no cycle."""
 from __future__ import annotations
 
-import ast
 import dataclasses
 import importlib
 import math
@@ -152,42 +151,6 @@ def test_an_engine_added_by_one_registry_entry_runs_everywhere_a_word_does(monke
             get_engine(word)
 
 
-# ------------------------------------------------------------------ the modules' imports
-ENGINE_MODULES = ("boomdeploy.words", "boomdeploy.compare.engines", "boomdeploy.compare.plugins",
-                  "boomdeploy.compare.mujoco_engine")
-
-
-def is_engine_module(name: str) -> bool:
-    return any(name == m or name.startswith(m + ".") for m in ENGINE_MODULES)
-
-
-def test_no_private_names_across_modules_and_no_cycle_among_the_engine_modules():
-    from test_layers import GRAPH, modules
-
-    private = []
-    for name, package, path in modules():
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.ImportFrom) and node.module != "__future__":
-                private += [(name, node.module, a.name) for a in node.names
-                            if a.name.startswith("_") and (is_engine_module(name) or "engine" in (node.module or ""))]
-    assert not private, private
-    graph = {m: {i for i, _ in edges if is_engine_module(i) and i != m} for m, edges in GRAPH.items()
-             if is_engine_module(m)}
-    assert {"boomdeploy.compare.engines.registry", "boomdeploy.compare.engines.mujoco_chain"} <= set(graph)
-
-    def reach(start, node, seen):
-        for nxt in graph.get(node, ()):
-            if nxt == start:
-                return True
-            if nxt not in seen:
-                seen.add(nxt)
-                if reach(start, nxt, seen):
-                    return True
-        return False
-
-    assert not [m for m in graph if reach(m, m, set())]
-
-
 def test_an_engine_word_in_code_is_a_word_typed():
     word = EngineWord("ritz", Kind.BUILTIN, (("modes", 4),))
     assert get_engine(word).key == get_engine("ritz:modes=4").key and word.said == "ritz:modes=4"
@@ -225,3 +188,17 @@ def test_every_engine_word_the_docs_and_the_cli_help_show_takes_those_options():
     assert {"ritz", "exudyn", "mujoco"} <= set(found)
     for name, options in found.items():
         assert options <= {o.name for o in words.builtin(name).options}, (name, options)
+
+
+def test_only_an_engine_with_a_guard_of_its_own_is_told_to_run_expensive():
+    """--allow-expensive reaches the full model's guard inside its run whichever word made it; an
+    engine without one (the reduced levels, MuJoCo: check_points is their guard) is left as it is."""
+    from boomdeploy.compare.engines import allowing_expensive
+
+    for word in ("exudyn", "exudyn:n_el=10000:dtau=1e-3"):
+        engine = get_engine(word)
+        assert not engine.allow_expensive and allowing_expensive(engine).allow_expensive
+        assert allowing_expensive(engine).key == engine.key            # the same results: the same key
+    for word in ("f4", "ritz:modes=4", "mujoco:n=8"):
+        engine = get_engine(word)
+        assert allowing_expensive(engine) is engine

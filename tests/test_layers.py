@@ -5,7 +5,9 @@ that the package-dir mapping (boomdeploy.reduced = reduced/, ...) is followed, e
 - reduced/ and models/ know the Case, the Scenario and the result types, and nothing of each other
   or of compare/;
 - the core (boomdeploy/) imports no layer above it at module level, and never the CLI;
-- nothing but the CLI and ``__main__`` imports the CLI.
+- nothing but the CLI and ``__main__`` imports the CLI;
+- no import cycle anywhere (the lazy imports counted), and no module takes another's private
+  (underscore) name.
 """
 from __future__ import annotations
 
@@ -83,3 +85,37 @@ def test_the_graph_reads_every_module():
     assert {"boomdeploy.case", "boomdeploy.reduced.solve", "boomdeploy.models.run",
             "boomdeploy.compare.engines"} <= MODULES
     assert ("boomdeploy.case", True) in GRAPH["boomdeploy.reduced.solve"]      # a relative import resolved
+
+
+def cycles(graph: dict) -> list:
+    """The import cycles of ``graph`` ({module: [imported module, ...]}), each as a path."""
+    found, state = [], {}
+
+    def visit(m, path):
+        state[m] = "open"
+        for n in graph.get(m, ()):
+            if state.get(n) == "open":
+                found.append(path[path.index(n):] + [n])
+            elif n not in state:
+                visit(n, path + [n])
+        state[m] = "done"
+
+    for m in sorted(graph):
+        if m not in state:
+            visit(m, [m])
+    return found
+
+
+def test_no_import_cycle_anywhere():
+    """Every import counted, the lazy ones inside functions too (case and scenario, and the three
+    engine modules, once imported each other)."""
+    graph = {m: sorted({i for i, _ in edges if i in MODULES and i != m}) for m, edges in GRAPH.items()}
+    assert cycles(graph) == []
+    assert cycles({"a": ["b"], "b": ["c"], "c": ["a"]}) == [["a", "b", "c", "a"]]       # the finder finds one
+
+
+def test_no_module_imports_another_modules_private_name():
+    private = [(name, node.module, a.name) for name, _, path in modules()
+               for node in ast.walk(ast.parse(path.read_text())) if isinstance(node, ast.ImportFrom)
+               for a in node.names if a.name.startswith("_") and not a.name.startswith("__")]
+    assert not private, private

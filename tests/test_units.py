@@ -1,14 +1,13 @@
 """One unit system for the Case and the Scenario (boomdeploy.units): every kind round-trips, the
-derived kinds follow from time, length and moment by dimensional analysis, an SI boom's scenario
-and its Case give the same nondimensional numbers, and the core's modules import each other
-without a cycle."""
+derived kinds follow from time, length and moment by dimensional analysis, and an SI boom's
+scenario and its Case give the same nondimensional numbers (tests/test_layers.py holds the import
+graph free of cycles)."""
 from __future__ import annotations
 
 import math
 
 import numpy as np
 import pytest
-from test_layers import GRAPH, layer
 
 from boomdeploy import ParameterError, SIBoom
 from boomdeploy import scenario as S
@@ -97,32 +96,3 @@ def test_an_si_boom_scenario_and_its_case_give_the_same_nondimensional_numbers(b
     for name in a:
         assert np.allclose(a[name], b[name], rtol=1e-12, atol=1e-300), (name, a[name], b[name])
     assert memo.scales == U.Scales() and si.scales == boom.scales
-
-
-def cycles(graph: dict) -> list:
-    """The import cycles of ``graph`` ({module: [imported module, ...]}), each as a path."""
-    found, state = [], {}
-
-    def visit(m, path):
-        state[m] = "open"
-        for n in graph.get(m, ()):
-            if state.get(n) == "open":
-                found.append(path[path.index(n):] + [n])
-            elif n not in state:
-                visit(n, path + [n])
-        state[m] = "done"
-
-    for m in sorted(graph):
-        if m not in state:
-            visit(m, [m])
-    return found
-
-
-def test_the_core_modules_import_each_other_without_a_cycle():
-    """Every import counted, the lazy ones too: case and scenario once imported each other."""
-    core = {m: sorted({i for i, _ in edges if layer(i) == "core" and i in GRAPH and i != m})
-            for m, edges in GRAPH.items() if layer(m) == "core"}
-    assert {"boomdeploy.case", "boomdeploy.units", "boomdeploy.scenario.records"} <= core.keys()
-    assert "boomdeploy.units" in core["boomdeploy.case"] and "boomdeploy.units" in core["boomdeploy.scenario.records"]
-    assert cycles(core) == []
-    assert cycles({"a": ["b"], "b": ["c"], "c": ["a"]}) == [["a", "b", "c", "a"]]       # the finder finds one

@@ -74,15 +74,10 @@ def read_engines(text: str, post_lock, allow_expensive: bool = False):
 
 
 def allowing(engine, allow_expensive: bool):
-    """``engine``, told of --allow-expensive where it keeps a guard of its own (the full model's,
-    inside deploy), whichever word made it (exudyn:n_el=10000 as well as exudyn)."""
-    from ..compare.engines import ExudynEngine
+    """``engine``, told of --allow-expensive where it keeps a guard of its own."""
+    from ..compare.engines import allowing_expensive
 
-    if allow_expensive and isinstance(engine, ExudynEngine):
-        import dataclasses
-
-        return dataclasses.replace(engine, allow_expensive=True)
-    return engine
+    return allowing_expensive(engine) if allow_expensive else engine
 
 
 def grid(args) -> list[float]:

@@ -19,7 +19,7 @@ from ...words import BuiltIn, EngineWord, Kind, Option, builtins, format_value, 
 
 _LAZY = {
     **dict.fromkeys(("Engine", "engine_key", "build_version", "module_version", "engine_version", "describe",
-                     "safe_run", "point_costs", "check_points"), ".base"),
+                     "safe_run", "point_costs", "check_points", "allowing_expensive"), ".base"),
     "get_engine": ".registry",
     "ReducedEngine": ".reduced",
     "ExudynEngine": ".exudyn",

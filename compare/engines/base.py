@@ -16,6 +16,7 @@ in ``safe_run``; ``check_points`` holds a command's points to their checks and t
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import hashlib
 import inspect
@@ -115,6 +116,15 @@ def point_costs(points):
         if estimate is not None:
             yield (f"{engine.name} at k = {case.k:g}, m_T = {case.m_T:g}, m_R = {case.m_R:g}, "
                    f"zeta = {case.zeta:g}", estimate(case))
+
+
+def allowing_expensive(engine):
+    """``engine``, told to run beyond the cost guard where it keeps a guard of its own inside its
+    run (an ``allow_expensive`` dataclass field: the full model's, whichever word made it); any
+    other engine as it is (check_points is its guard)."""
+    if dataclasses.is_dataclass(engine) and "allow_expensive" in {f.name for f in dataclasses.fields(engine)}:
+        return dataclasses.replace(engine, allow_expensive=True)
+    return engine
 
 
 def check_points(points, *, allow_expensive: bool = False, command: str = "this command") -> float:
