@@ -63,6 +63,7 @@ nav:
   - The MuJoCo engine: mujoco.md
   - Performance: performance.md
   - Reliability: reliability.md
+  - Architecture: architecture.md
   - Notebooks:
       - notebooks.md
       - 01 · Parameters: notebooks/01_parameters.ipynb
