@@ -13,6 +13,7 @@ pair and the median ratio.
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import shlex
 import statistics
@@ -49,8 +50,11 @@ def prepare(rev: str, where: Path) -> Path:
 
 
 def timed(command: list[str], cwd: Path) -> tuple[float, int]:
+    # the notebook templates are in this venv's share/ (a worktree's venv has only the .pth)
+    env = dict(os.environ, JUPYTER_PATH=str(Path(sys.prefix) / "share" / "jupyter"))
     start = time.perf_counter()
-    done = subprocess.run(command, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    done = subprocess.run(command, cwd=cwd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                          stdin=subprocess.DEVNULL)
     return time.perf_counter() - start, done.returncode
 
 

@@ -12,8 +12,9 @@ through an engine does not pay for the matching of histories (compare/match.py, 
 """
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING
+
+from ..lazy import lazy
 
 if TYPE_CHECKING:
     from ..case import Case
@@ -43,11 +44,4 @@ def compare_case(case: Case, engines: list[Engine]) -> tuple[list[Deployment], l
     return results, [pair_errors(r, results[0]) for r in results[1:]]
 
 
-def __getattr__(name: str):
-    if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name], __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy(__name__, _LAZY)

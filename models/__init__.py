@@ -11,7 +11,7 @@ no Exudyn.
 """
 from __future__ import annotations
 
-import importlib
+from ..lazy import lazy
 
 _LAZY = {"deploy": ".accuracy", "Accuracy": ".accuracy", "Discretisation": ".accuracy",
          **{name: ".build" for name in ("Latch", "Model", "Spec", "Units", "axial_factor_for", "build_model",
@@ -25,11 +25,4 @@ __all__ = ["deploy", "Accuracy", "Discretisation", "simulate", "spec", "build_mo
            "EndReason", "StagedRunFailure", "simulate_scenario", "ScenarioResult", "settings"]
 
 
-def __getattr__(name: str):
-    if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name], __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy(__name__, _LAZY)

@@ -9,7 +9,7 @@ parser) compiles nothing and loads no scipy.
 """
 from __future__ import annotations
 
-import importlib
+from ..lazy import lazy
 
 from .levels import NAMES, PRINTED, REGISTRY, level
 
@@ -20,11 +20,4 @@ __all__ = ["deploy", "default_tolerances", "lock_state", "check_level", "NAMES",
            "Tolerances", "LockState", "DEFAULT_N_MODES"]
 
 
-def __getattr__(name: str):
-    if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name], __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy(__name__, _LAZY)

@@ -13,7 +13,7 @@ below are loaded on first use, so that a word's engine loads only its own librar
 """
 from __future__ import annotations
 
-import importlib
+from ...lazy import lazy
 
 from ...words import BuiltIn, EngineWord, Kind, Option, builtins, format_value, option_value, parse_word
 
@@ -31,11 +31,4 @@ __all__ = [*_LAZY, "BuiltIn", "EngineWord", "Kind", "Option", "builtins", "forma
            "parse_word"]
 
 
-def __getattr__(name: str):
-    if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name], __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy(__name__, _LAZY)
