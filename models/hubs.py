@@ -17,6 +17,7 @@ from exudyn.itemInterface import CoordinateConstraint
 
 from .. import scenario as S
 from ..case import ParameterError
+from .kinds import Kinds
 
 _DIFF_STEP = 1e-6
 """Relative step of the central differences that give a prescribed hub's start velocity."""
@@ -91,22 +92,9 @@ class HubKind:
     check: Callable = _no_check
 
 
-HUB_KINDS: dict[type, HubKind] = {}
+HUB_KINDS = Kinds("hub", "boomdeploy.models.hubs")
 """Hub class -> its HubKind (``register``, ``of``)."""
-
-
-def register(cls: type, kind: HubKind) -> None:
-    """Give hub class ``cls`` its Exudyn behaviour ``kind``."""
-    HUB_KINDS[cls] = kind
-
-
-def of(hub) -> HubKind:
-    """The HubKind of ``hub`` (ParameterError for a hub class with none)."""
-    try:
-        return HUB_KINDS[type(hub)]
-    except KeyError:
-        raise ParameterError(f"the Exudyn model has no behaviour for hub {hub!r}: register one with "
-                             "boomdeploy.models.hubs.register") from None
+register, of = HUB_KINDS.register, HUB_KINDS.of
 
 
 def start_pose(hub) -> tuple[np.ndarray, np.ndarray]:

@@ -15,7 +15,7 @@ import numpy as np
 from exudyn.itemInterface import ObjectConnectorTorsionalSpringDamper, ObjectJointGeneric
 
 from .. import scenario as S
-from ..case import ParameterError
+from .kinds import Kinds
 
 
 def _nothing(latch, mbs, markers, angle_node) -> None:
@@ -52,22 +52,9 @@ class LatchKind:
     describe: Callable = lambda latch: latch.kind
 
 
-LATCH_KINDS: dict[type, LatchKind] = {}
+LATCH_KINDS = Kinds("latch", "boomdeploy.models.latches")
 """Latch class -> its LatchKind (``register``, ``of``)."""
-
-
-def register(cls: type, kind: LatchKind) -> None:
-    """Give latch class ``cls`` its Exudyn behaviour ``kind``."""
-    LATCH_KINDS[cls] = kind
-
-
-def of(latch) -> LatchKind:
-    """The LatchKind of ``latch`` (ParameterError for a latch class with none)."""
-    try:
-        return LATCH_KINDS[type(latch)]
-    except KeyError:
-        raise ParameterError(f"the Exudyn model has no behaviour for latch {latch!r}: register one with "
-                             "boomdeploy.models.latches.register") from None
+register, of = LATCH_KINDS.register, LATCH_KINDS.of
 
 
 def _rigid_joint(latch, mbs, markers, angle_node) -> int:
