@@ -4,7 +4,7 @@
 
 Prints, per engine and case: the estimated steps and CPU seconds, the solver's own step count and
 the measured seconds, and their ratios (the rates in reduced/cost.py, compare/engines/mujoco.py and
-models/run.py come from these figures).  The estimates assume lock-up by two rigid lock-up times,
+models/budget.py come from these figures).  The estimates assume lock-up by two rigid lock-up times,
 so a ratio above 1 is expected where a case locks at about the rigid time.
 """
 from __future__ import annotations

@@ -99,7 +99,7 @@ def one_solve(zeta, repeats):
 
 def threshold_map(workers):
     """The ritz map as ``reproduce`` computes it: its scan guided by the f4 and linear maps
-    (compare/reproduce.py GUIDES; computed first, timed apart), then the bisections."""
+    (compare/reproduce/threshold.py GUIDES; computed first, timed apart), then the bisections."""
     cells = [(mr, mt) for mt in FULL.map_m_T for mr in FULL.map_m_R]
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()

@@ -19,7 +19,7 @@ from .case import ParameterError
 
 POINT_BUDGET = 250.0
 """CPU seconds one point may cost without allow_expensive: the full model's long-standing guard of
-5e7 element-steps at ~5 us each (models/run.py COST_LIMIT, bench/bench_models.py table 2)."""
+5e7 element-steps at ~5 us each (models/budget.py COST_LIMIT, bench/bench_models.py table 2)."""
 
 COMMAND_BUDGET = 1800.0
 """CPU seconds the points of one command may cost together without allow_expensive: half an hour

@@ -3,7 +3,7 @@
 Equations: reduced/ritz_equations.py (the angle field in N clamped-free modes, exact kinematics;
 why, there).  Deployment from rest to theta = pi/2 with the one compiled DOP853 of
 reduced/integrate.py, whose in-step crossing search locates lock-up to round-off, as for every
-level.  Lock-up: a perfectly plastic latch, as the Exudyn model's (models/run.py latch()):
+level.  Lock-up: a perfectly plastic latch, as the Exudyn model's (boomdeploy/impact.py):
 
     x'+ = x' - M^-1 G^T (G M^-1 G^T)^-1 G x',      G = e_theta (the root's relative rotation)
 

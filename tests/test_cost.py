@@ -93,7 +93,7 @@ def test_every_engine_estimates_and_the_full_model_keeps_its_element_step_guard(
     for engine in (ReducedEngine("f4"), ReducedEngine("ritz"), ExudynEngine(), MujocoEngine()):
         c = engine.cost(case)
         assert 0 < c.seconds < POINT_BUDGET and c.what
-    # the full model: 5e7 element-steps (models/run.py COST_LIMIT) is the point budget
+    # the full model: 5e7 element-steps (models/budget.py COST_LIMIT) is the point budget
     assert ExudynEngine(n_el=64, dtau=1e-5).cost(case).seconds > POINT_BUDGET
     with pytest.raises(ParameterError, match="element-steps"):
         ExudynEngine(n_el=64, dtau=1e-5).check(case)
