@@ -32,8 +32,8 @@ state with the step size that lands on theta = pi/2 (Brent's method on h, ~1e-13
 history to reset.  The latch is rigid and perfectly plastic (boomdeploy/impact.py, as every
 engine's): the velocities jump to v+ = v - M^-1 e (e' M^-1 e)^-1 e' v with e the root hinge's
 row, then the boom vibrates on a model whose root segment is welded to the hub at theta = pi/2.
-M_R(0) / (EI/L) is extrapolated from the two hinges nearest the root, M(0) = (3 M(l/2) - M(3l/2)) / 2 with M(s_i) = -q_i EI/l
-(second order, like the chain).  The post-lock window is post_lock_periods periods of the locked
+M_R(0) / (EI/L) is extrapolated from the two hinges nearest the root, M(0) = (3 M(l/2) -
+M(3l/2)) / 2 with M(s_i) = -q_i EI/l (second order, like the chain).  The post-lock window is post_lock_periods periods of the locked
 chain's own first flexible mode.
 
 MuJoCo warns instead of failing: on a bad acceleration it resets the state and goes on.  Every
