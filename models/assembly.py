@@ -38,6 +38,7 @@ from .. import scenario as S
 from . import geometry as G
 from . import hubs as HK
 from . import latches as LK
+from .geometry import rot90  # noqa: F401  deprecated alias, issue 23 (its home is models.geometry)
 from .hubs import HubMotion, start_pose  # noqa: F401  (their home is models.hubs)
 from .geometry import frame, turned
 

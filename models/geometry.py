@@ -2,8 +2,9 @@
 root curvature, as pure functions of node positions and slopes (memo eqs A4-A5).
 
 Every caller in models/ (the assembly's state reads, the run's crossing test, the outputs'
-histories, a drive law's BoomState) and any other engine that knows positions and slopes (the
-MuJoCo chain) computes them here.  A function takes one state (floats) or a history (arrays along
+histories, a drive law's BoomState) computes them here; so may any other engine that knows
+positions and slopes (the MuJoCo chain, in joint coordinates, has the root angle as a coordinate
+and sums its segments' sines for w).  A function takes one state (floats) or a history (arrays along
 the leading axis): a single state goes through ``math`` (exact axis-aligned frames: cos(pi/2) is
 0, not 6e-17), a history through numpy's vectorised functions, which may differ from ``math`` in
 the last bit (numpy's atan2 does), so each caller keeps the arithmetic it has always had.

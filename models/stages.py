@@ -26,8 +26,9 @@ from .start import set_pendulum_start_acceleration, start_state
 _BLOW_UP = 1e3          # |coordinate| / L beyond which the motion has blown up
 
 
-class EndReason(Enum):
-    """Why a staged run ended; each member carries its ``message``."""
+class EndReason(str, Enum):
+    """Why a staged run ended; each member carries its ``message``.  A str: a run's ``ended``
+    still equals the word it was before the enumeration ("event", "end-time", ...)."""
 
     END_TIME = "end-time", "the run reached its end time"
     EVENT = "event", "the end event came, and the time after it ran out"
@@ -36,7 +37,7 @@ class EndReason(Enum):
     FAILED = "failed", "the run broke down (its failure says why)"
 
     def __new__(cls, value: str, message: str):
-        member = object.__new__(cls)
+        member = str.__new__(cls, value)
         member._value_ = value
         member.message = message
         return member

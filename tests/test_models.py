@@ -292,7 +292,7 @@ def test_every_end_reason_has_its_message_and_a_run_ends_with_one():
         assert isinstance(r.value, str) and isinstance(r.message, str) and len(r.message) > 10, r
     model = build_model(spec(Case(k=1.0), n_el=2))
     r = run.run_stages(model, dt=1e-2)
-    assert r.ended is EndReason.EVENT and len(r.lockups) == 1
+    assert r.ended is EndReason.EVENT and r.ended == "event" and len(r.lockups) == 1   # the old word still equals it
     r = run.run_stages(model, dt=1e-2, end=S.End(time=0.2))
     assert r.ended is EndReason.END_TIME and not r.lockups
     r = run.run_stages(model, dt=1e-2, end=S.End(time=0.2, event="all-locked"))

@@ -12,5 +12,6 @@ failure into its one line and exit status.
 from .commands import EXIT, NOT_CERTIFIED
 from .entry import main
 from .output import format_table
+from .parser import ENGINE_WORDS, FLAGS, NAMED, POST_LOCK  # noqa: F401  deprecated alias, issue 23
 
 __all__ = ["main", "format_table", "EXIT", "NOT_CERTIFIED"]

@@ -2,7 +2,8 @@
 
 Each stage is a record: its title on the progress line, the function that computes it and queues
 its figures and tables, and whether its runs are known beforehand.  The progress display counts
-``len(STAGES)``, and the tests read the same tuple, so a new figure is one function and one entry.
+``len(STAGES)`` and the tests read the same tuple, so a new figure is one function and one entry
+(and its name in the tests' list of drawings, tests/test_reproduce.py FIGURES).
 """
 from __future__ import annotations
 
