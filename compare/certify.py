@@ -36,6 +36,7 @@ import math
 import os
 import time
 from dataclasses import dataclass
+from enum import Enum
 
 from ..case import Case, ParameterError
 from ..result import QUANTITIES, Deployment, Status
@@ -136,6 +137,15 @@ class Convergence:
                 "refined_status": self.status.value, "refined_seconds": self.seconds, "refined": self.refined}
 
 
+class Outcome(str, Enum):
+    """A certificate's verdict: PASSED only on every case of the reference table; a subset of it
+    (``cases=``, ``--cases``) that passes is PARTIAL, never a certificate."""
+
+    PASSED = "PASSED"
+    FAILED = "FAILED"
+    PARTIAL = "PARTIAL"
+
+
 @dataclass(frozen=True)
 class Certificate:
     engine: dict                     # name, version, key
@@ -146,10 +156,28 @@ class Certificate:
     results: tuple[Deployment, ...] = dataclasses.field(default=(), compare=False, repr=False)
     references: tuple = dataclasses.field(default=(), compare=False, repr=False)
     convergence_error: str = ""      # why the convergence study could not run (refined() raised)
+    table_size: int | None = None    # the reference table's cases (None: the cases run are all of it)
+
+    @property
+    def complete(self) -> bool:
+        """Whether every case of the reference table was run."""
+        return self.table_size is None or len(self.cases) == self.table_size
+
+    @property
+    def outcome(self) -> Outcome:
+        if not self.cases or self.failures:
+            return Outcome.FAILED
+        return Outcome.PASSED if self.complete else Outcome.PARTIAL
 
     @property
     def passed(self) -> bool:
-        return bool(self.cases) and all(c.passed for c in self.cases)
+        """Certified: every case of the whole reference table passes."""
+        return self.outcome is Outcome.PASSED
+
+    def tally(self) -> str:
+        """"n/m reference cases pass", with "of the table's N" for a partial run."""
+        of = "" if self.complete else f" (a partial run: {len(self.cases)} of the table's {self.table_size})"
+        return f"{len(self.cases) - len(self.failures)}/{len(self.cases)} reference cases pass{of}"
 
     @property
     def failures(self) -> tuple[CaseReport, ...]:
@@ -161,8 +189,7 @@ class Certificate:
 
     def summary(self) -> str:
         e = self.engine
-        head = (f"engine {e['name']!r} (version {e['version']}): {'PASSED' if self.passed else 'FAILED'} "
-                f"certification, {len(self.cases) - len(self.failures)}/{len(self.cases)} reference cases pass")
+        head = f"engine {e['name']!r} (version {e['version']}): {self.outcome.value} certification, {self.tally()}"
         return "\n".join([head] + [f"- {c.name}: {'; '.join(c.problems)}" for c in self.failures])
 
 
@@ -288,6 +315,7 @@ def certify(engine, *, reference=None, cases: list[str] | None = None, workers: 
     judges the cases' runs before the first one."""
     start = time.perf_counter()
     refs = tuple(reference) if reference is not None else load_reference()
+    table_size = len(refs)
     where = "given by the caller" if reference is not None else "boomdeploy.compare.reference"
     if cases is not None:
         repeated = sorted({c for c in cases if list(cases).count(c) > 1})
@@ -329,8 +357,9 @@ def certify(engine, *, reference=None, cases: list[str] | None = None, workers: 
                                                               for q in QUANTITIES}, s, f.status)
                          for i, (f, s) in zip(picks, fine))
     return Certificate(describe(engine), reports, conv, time.perf_counter() - start, where,
-                       results=tuple(r for r, _ in runs), references=refs, convergence_error=conv_error)
+                       results=tuple(r for r, _ in runs), references=refs, convergence_error=conv_error,
+                       table_size=table_size)
 
 
-__all__ = ["certify", "Certificate", "CaseReport", "Check", "Convergence", "Tolerance", "TOLERANCES",
+__all__ = ["certify", "Certificate", "Outcome", "CaseReport", "Check", "Convergence", "Tolerance", "TOLERANCES",
            "FRAGILE_FACTOR", "judge", "load_reference"]

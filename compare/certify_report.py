@@ -24,12 +24,11 @@ def _num(x, fmt=".6g") -> str:
 def blocks(cert: Certificate, figures: dict[str, str]) -> list[tuple]:
     """The report as ("h", level, text) | ("p", text) | ("table", header, rows) | ("img", path, alt)."""
     e = cert.engine
-    verdict = "PASSED" if cert.passed else "FAILED"
+    verdict = cert.outcome.value
     out: list[tuple] = [("h", 1, f"Certification of engine {e['name']}: {verdict}"),
                         ("p", f"Engine: {e['name']}, version {e['version']}. Cache key: {e['key']} (each case ran "
                               "with the reference's post-lock window, whatever the key says of post_lock_periods)."),
-                        ("p", f"{len(cert.cases) - len(cert.failures)} of {len(cert.cases)} reference cases pass "
-                              f"(reference table: {cert.reference}); wall time {cert.seconds:.1f} s, "
+                        ("p", f"{cert.tally()} (reference table: {cert.reference}); wall time {cert.seconds:.1f} s, "
                               f"{sum(c.seconds for c in cert.cases) / max(1, len(cert.cases)):.2f} s per case."),
                         ("p", "Rule: |engine - reference| <= reference error bar + abs + rel |reference| per "
                               "quantity (the bar: 3 |L3 - L2| of the reference's ladder of three discretisations "
@@ -160,7 +159,7 @@ def write_report(cert: Certificate, out: str | Path, *, plots: bool = False) -> 
     atomic_write(out / "report.md", markdown(bl))
     atomic_write(out / "report.html", to_html(bl, bl[0][2]))
     write_table(out / "errors.csv", cert.cases, {
-        "engine": cert.engine, "passed": cert.passed,
+        "engine": cert.engine, "passed": cert.passed, "outcome": cert.outcome.value, "complete": cert.complete,
         "post_lock_periods": "each case ran with the reference's window (its row), whatever the engine key says"})
     return out / "report.md"
 

@@ -78,8 +78,12 @@ def test_a_broken_engine_gets_a_report_naming_what_is_wrong(reference, tmp_path)
 def test_the_cli_exit_status_is_the_verdict(reference, tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(C, "load_reference", lambda: reference)
     assert main(["certify", "mujoco:n=12", "--out", str(tmp_path / "ok"), "--cases", "free-damped",
-                 "--workers", "1", "--convergence", "0", "--no-progress"]) == 0
-    assert "PASSED" in capsys.readouterr().out
+                 "--workers", "1", "--convergence", "0", "--no-progress"]) == 6      # one case of three: partial
+    out = capsys.readouterr().out
+    assert "PARTIAL certification, 1/1 reference cases pass (a partial run: 1 of the table's 3)" in out
+    assert "PASSED" not in out and "PARTIAL" in (tmp_path / "ok" / "report.md").read_text()
+    assert main(["certify", "rigid", "--out", str(tmp_path / "sub"), "--cases", "fixed-damped", "--workers", "1",
+                 "--no-plots", "--no-progress"]) == 5                         # a subset that fails: FAILED
     assert main(["certify", "rigid", "--out", str(tmp_path / "no"), "--workers", "1", "--no-plots",
                  "--no-progress"]) == 5
     assert (tmp_path / "no" / "report.html").exists()
@@ -139,3 +143,23 @@ def test_the_project_table_judges_what_the_reference_can_give():
     tau = next(ch for ch in fragile.checks if ch.quantity == "tau_D")
     assert abs(tau.error) <= tau.allowed == pytest.approx(C.TOLERANCES["tau_D"].allowed(tau.reference, tau.bar))
     assert tau.reference < cert.references[1].tau_D - 0.1          # the near miss, 0.18 before the crossing
+
+
+@pytest.mark.slow
+def test_a_part_of_the_table_is_partial_never_a_certificate(reference):
+    """A subset that passes is PARTIAL with n of the table's N (not PASSED, not certified); a subset
+    that fails is FAILED.  check_engine returns a partial run's certificate (the caller asked for
+    a part) and raises only on a failing case."""
+    from boomdeploy.testing import check_engine
+
+    chain = get_engine("mujoco:n=12")
+    part = C.certify(chain, reference=reference, cases=["free-damped"], workers=1, convergence=0)
+    assert part.outcome is C.Outcome.PARTIAL and not part.passed and not part.complete, part.summary()
+    assert "PARTIAL certification, 1/1 reference cases pass (a partial run: 1 of the table's 3)" in part.summary()
+    whole = C.certify(chain, reference=reference[:1], workers=1, convergence=0)   # a table of that one case
+    assert whole.outcome is C.Outcome.PASSED and whole.passed and whole.complete, whole.summary()
+    failing = C.certify(get_engine("rigid"), reference=reference, cases=["fixed-damped"], workers=1, convergence=0)
+    assert failing.outcome is C.Outcome.FAILED and not failing.passed
+    assert check_engine(chain, reference=reference, cases=["free-damped"]).outcome is C.Outcome.PARTIAL
+    with pytest.raises(AssertionError, match="FAILED certification, 0/1"):
+        check_engine("rigid", reference=reference, cases=["fixed-damped"])

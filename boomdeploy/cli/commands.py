@@ -18,6 +18,9 @@ EXIT = {"locked": 0, "no-lockup": 3, "failed": 4}
 """``run``'s exit status by the result's status (README, "Exit status")."""
 NOT_CERTIFIED = 5
 """``certify``'s exit status when the engine does not pass (README, "Exit status")."""
+PARTIAL = 6
+"""``certify --cases``: every case given passes, but they are not the whole reference table, so
+there is no certificate (README, "Exit status")."""
 
 def do_run(args) -> int:
     case = Case(**case_given(args))
@@ -252,7 +255,7 @@ def do_certify(args) -> int:
     report = write_report(cert, args.out, plots=not args.no_plots)
     print(cert.summary())
     print(f"report: {report} and {report.with_suffix('.html')}")
-    return 0 if cert.passed else NOT_CERTIFIED
+    return {"PASSED": 0, "FAILED": NOT_CERTIFIED, "PARTIAL": PARTIAL}[cert.outcome.value]
 
 
 def do_reproduce(args) -> int:

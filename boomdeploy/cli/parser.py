@@ -174,11 +174,13 @@ def _add_simulate(sub) -> None:
 
 def _add_certify(sub) -> None:
     cert = sub.add_parser("certify", help="certify an engine against the reference table: DIR/report.md, "
-                          "report.html, errors.csv; exit status 0 when it passes, 5 when not")
+                          "report.html, errors.csv; exit status 0 when it passes, 5 when not, 6 when --cases "
+                          "passes a part of the table only")
     cert.add_argument("engine", metavar="SPEC", help="engine word: a level, exudyn[:...], mujoco[:n=N:dt=D], "
                       "a plug-in name or package.module:callable[:opt=val...]")
     cert.add_argument("--out", default="certification", help="report folder (default certification/)")
-    cert.add_argument("--cases", help="comma-separated reference case names (default: all)")
+    cert.add_argument("--cases", help="comma-separated reference case names: a partial run, which says PARTIAL "
+                      "and exits 6 when they pass, never a certificate (default: all)")
     cert.add_argument("--workers", type=_workers, help="local processes (default: all cores)")
     cert.add_argument("--convergence", type=int, metavar="N", help="reference cases rerun on the engine's "
                       "refined discretisation (default 3; 0: none)")
