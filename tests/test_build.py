@@ -50,3 +50,18 @@ def test_license_is_an_spdx_expression_with_its_file(built):
 def test_the_build_warns_of_nothing(built):
     _, log = built
     assert "deprecat" not in log.lower(), log
+
+
+def test_every_subpackage_is_listed_so_that_a_wheel_carries_it():
+    """setuptools takes the packages pyproject.toml lists (the folders are mapped by hand, so no
+    discovery): a folder with an __init__.py left out of the list would work in the editable
+    install and be missing from a wheel."""
+    import tomllib
+
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    folders = {"boomdeploy": ROOT / "boomdeploy", "boomdeploy.reduced": ROOT / "reduced",
+               "boomdeploy.models": ROOT / "models", "boomdeploy.compare": ROOT / "compare"}
+    assert {k: ROOT / v for k, v in config["package-dir"].items()} == folders
+    found = {".".join((top,) + init.parent.relative_to(folder).parts)
+             for top, folder in folders.items() for init in folder.rglob("__init__.py")}
+    assert sorted(config["packages"]) == sorted(found)
