@@ -65,9 +65,9 @@ def main(argv=None) -> int:
     p.add_argument("--runs", type=int, default=1, help="pairs of runs (default 1)")
     p.add_argument("--fast", action="store_true", help="this revision's 'make test-fast' instead of 'make test'")
     args = p.parse_args(argv)
-    with tempfile.TemporaryDirectory(prefix="bench-suite-") as tmp:
-        new, old = prepare(args.rev, Path(tmp)), prepare(args.against, Path(tmp))
-        try:
+    try:
+        with tempfile.TemporaryDirectory(prefix="bench-suite-") as tmp:
+            new, old = prepare(args.rev, Path(tmp)), prepare(args.against, Path(tmp))
             commands = {new: test_command(new, "test-fast" if args.fast else "test"), old: test_command(old, "test")}
             ratios = []
             for i in range(args.runs):
@@ -76,9 +76,8 @@ def main(argv=None) -> int:
                 print(f"pair {i + 1}: {args.rev} {t_new:7.1f} s (exit {rc_new}), {args.against} {t_old:7.1f} s "
                       f"(exit {rc_old}), ratio {ratios[-1]:.3f}", flush=True)
             print(f"median ratio {args.rev} / {args.against}: {statistics.median(ratios):.3f} over {args.runs} pair(s)")
-        finally:
-            for tree in (new, old):
-                subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], check=False)
+    finally:        # the worktrees' folders are gone with tmp: forget them too, however far it got
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "prune"], check=False)
     return 0
 
 

@@ -17,7 +17,7 @@ def check_engine(engine, *, cases=None, reference=None, workers: int | None = 1,
     """Certify ``engine`` (an engine object, a function of a Case, or an engine word): the
     Certificate, or an AssertionError with its summary when a case fails.  With ``cases`` (a part
     of the table) it is a partial run: its ``outcome`` is PARTIAL when they pass, not PASSED."""
-    from .compare.certify import certify
+    from .compare.certify import Outcome, certify
     from .compare.engines import as_engine
 
     if isinstance(engine, str):
@@ -31,6 +31,6 @@ def check_engine(engine, *, cases=None, reference=None, workers: int | None = 1,
         from .compare.certify_report import write_report
 
         write_report(cert, out, plots=plots)
-    if cert.failures or not cert.cases:      # a passing subset (cases=...) returns, its outcome PARTIAL
+    if cert.outcome is Outcome.FAILED:       # a passing subset (cases=...) returns, its outcome PARTIAL
         raise AssertionError(cert.summary())
     return cert

@@ -238,7 +238,7 @@ def do_sweep(args) -> int:
 
 def do_certify(args) -> int:
     from ..compare import get_engine
-    from ..compare.certify import certify
+    from ..compare.certify import Outcome, certify
     from ..compare.certify_report import write_report
 
     try:
@@ -255,7 +255,7 @@ def do_certify(args) -> int:
     report = write_report(cert, args.out, plots=not args.no_plots)
     print(cert.summary())
     print(f"report: {report} and {report.with_suffix('.html')}")
-    return {"PASSED": 0, "FAILED": NOT_CERTIFIED, "PARTIAL": PARTIAL}[cert.outcome.value]
+    return {Outcome.PASSED: 0, Outcome.FAILED: NOT_CERTIFIED, Outcome.PARTIAL: PARTIAL}[cert.outcome]
 
 
 def do_reproduce(args) -> int:
