@@ -11,6 +11,7 @@ file): it is never opened for reading, or opened without blocking and dropped un
 """
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -71,7 +72,7 @@ def check_row(row, engine_key: str, case: Case) -> None:
         tau_D = row.get("tau_D")
         if isinstance(tau_D, bool) or not isinstance(tau_D, (int, float)) or not math.isfinite(tau_D):
             raise ValueError(f"a locked row needs a finite tau_D, got {tau_D!r}")
-    SweepRecord.from_row(row, EngineId(row["model"], engine_key, row.get("engine_version")))
+    return SweepRecord.from_row(row, EngineId(row["model"], engine_key, row.get("engine_version")))
 
 
 class _NotAnEntry(Exception):
@@ -127,6 +128,16 @@ class Cache:
 
     def load(self, key: str, engine_key: str, case: Case) -> dict | None:
         """The row of ``key``, or None when absent or bad (a bad entry is reported and moved aside)."""
+        read = self._read(key, engine_key, case)
+        return None if read is None else read[0]
+
+    def record(self, key: str, engine: EngineId, case: Case) -> SweepRecord | None:
+        """The record of ``key`` made by ``engine`` on ``case``, or None (``load``)."""
+        read = self._read(key, engine.key, case)
+        return None if read is None else dataclasses.replace(read[1], engine=engine)
+
+    def _read(self, key: str, engine_key: str, case: Case) -> tuple[dict, SweepRecord] | None:
+        """The row of ``key`` and the record that checking it made, or None (absent, or bad: healed)."""
         path = self.path(key)
         try:
             text = _read_entry(path)
@@ -146,15 +157,9 @@ class Cache:
         if entry.get("sha256") != _digest(row):
             return self._heal(path, "its checksum does not match its content")
         try:
-            check_row(row, engine_key, case)
+            return row, check_row(row, engine_key, case)
         except ValueError as err:
             return self._heal(path, str(err))
-        return row
-
-    def record(self, key: str, engine: EngineId, case: Case) -> SweepRecord | None:
-        """The record of ``key`` made by ``engine`` on ``case``, or None (``load``)."""
-        row = self.load(key, engine.key, case)
-        return None if row is None else SweepRecord.from_row(row, engine)
 
     def _heal(self, path: Path, why: str) -> None:
         bad = path.with_suffix(".bad")
