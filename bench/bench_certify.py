@@ -43,7 +43,7 @@ def main() -> None:
         wall, used = time.perf_counter() - t, cpu() - c0
         report = write_report(cert, os.path.join(args.out, word), plots=True)
         summed = sum(c.seconds for c in cert.cases) + sum(c.seconds for c in cert.convergence)
-        print(f"{word}: {len(cert.cases)} cases, {'PASSED' if cert.passed else 'FAILED'} "
+        print(f"{word}: {len(cert.cases)} cases, {cert.outcome.value} "
               f"({len(cert.cases) - len(cert.failures)} pass); wall {wall:.1f} s on {args.workers} workers "
               f"= {wall / TARGETS[label]:.0%} of the {TARGETS[label]:g} s target; case seconds summed {summed:.1f} "
               f"(convergence reruns {sum(c.seconds for c in cert.convergence):.1f}); CPU {used:.1f} s, "
